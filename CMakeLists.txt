@@ -1,0 +1,63 @@
+# Quasiisothermic layout: curvature-aligned conformal quad layouts and S-isothermic
+# (planar, touching-incircle) quad meshes of triangulated disks.
+cmake_minimum_required(VERSION 3.16)
+project(Quasiisothermic_layout VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(QISO_WITH_TBB "Parallelise with TBB when it is found" ON)
+option(QISO_WITH_CHOLMOD "Use SuiteSparse CHOLMOD when it is found" ON)
+option(QISO_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(QISO_BUILD_EXAMPLES "Build the example programs" ON)
+option(QISO_BUILD_BENCHMARK "Build the benchmark program" ON)
+
+find_package(CGAL 5.5 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED)
+include(CGAL_Eigen3_support)
+if(NOT TARGET CGAL::Eigen3_support)
+  message(FATAL_ERROR "Eigen 3 is required (Debian: libeigen3-dev).")
+endif()
+
+# The package is header-only: one interface target carries its include path and
+# its dependencies, and every program links it.
+add_library(Quasiisothermic_layout INTERFACE)
+add_library(CGAL::Quasiisothermic_layout ALIAS Quasiisothermic_layout)
+target_include_directories(Quasiisothermic_layout INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(Quasiisothermic_layout INTERFACE CGAL::CGAL CGAL::Eigen3_support)
+# CGAL checks the FPU rounding mode at run time in debug builds; valgrind does not
+# emulate it, and the exact predicates do not depend on the check.
+target_compile_definitions(Quasiisothermic_layout INTERFACE CGAL_DISABLE_ROUNDING_MATH_CHECK)
+
+if(QISO_WITH_TBB)
+  find_package(TBB QUIET)
+  include(CGAL_TBB_support)
+  if(TARGET CGAL::TBB_support)
+    target_link_libraries(Quasiisothermic_layout INTERFACE CGAL::TBB_support)
+    message(STATUS "Quasiisothermic_layout: TBB found, parallel curvature and assembly enabled")
+  endif()
+endif()
+
+if(QISO_WITH_CHOLMOD)
+  find_path(QISO_CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
+  find_library(QISO_CHOLMOD_LIBRARY cholmod)
+  if(QISO_CHOLMOD_INCLUDE_DIR AND QISO_CHOLMOD_LIBRARY)
+    target_include_directories(Quasiisothermic_layout INTERFACE ${QISO_CHOLMOD_INCLUDE_DIR})
+    target_link_libraries(Quasiisothermic_layout INTERFACE ${QISO_CHOLMOD_LIBRARY})
+    target_compile_definitions(Quasiisothermic_layout INTERFACE CGAL_QISO_USE_CHOLMOD)
+    message(STATUS "Quasiisothermic_layout: CHOLMOD found (${QISO_CHOLMOD_LIBRARY})")
+  endif()
+endif()
+
+add_subdirectory(src)
+if(QISO_BUILD_EXAMPLES)
+  add_subdirectory(examples/Quasiisothermic_layout)
+endif()
+if(QISO_BUILD_TESTS OR QISO_BUILD_BENCHMARK)
+  enable_testing()
+  add_subdirectory(test/Quasiisothermic_layout)
+endif()

@@ -1,0 +1,11 @@
+# Example programs, one per stage of the pipeline. Each runs on a bundled mesh.
+
+# qiso_add_example(NAME): builds NAME.cpp and runs it as a test on its default input.
+function(qiso_add_example name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE Quasiisothermic_layout)
+  target_compile_definitions(${name} PRIVATE QISO_EXAMPLE_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  if(QISO_BUILD_TESTS)
+    add_test(NAME example_${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  endif()
+endfunction()

@@ -1,0 +1,154 @@
+// Copyright (c) 2026 The Quasiisothermic_layout authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Command-line options of qiso.
+
+#ifndef QISO_OPTIONS_H
+#define QISO_OPTIONS_H
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace qiso {
+
+/// A command-line mistake: reported with the usage hint and exit code 2.
+struct Usage_error : std::runtime_error
+{
+  using std::runtime_error::runtime_error;
+};
+
+/// The pipeline stages, in order. `--stage S` stops after S.
+enum class Stage { curvature = 0, layout = 1, remesh = 2, optimize = 3 };
+
+inline const char* stage_name(Stage s)
+{
+  switch(s)
+  {
+  case Stage::curvature: return "curvature";
+  case Stage::layout: return "layout";
+  case Stage::remesh: return "remesh";
+  case Stage::optimize: return "optimize";
+  }
+  return "?";
+}
+
+struct Options
+{
+  std::string input;            // empty: the bundled mesh
+  std::string output_directory = "qiso-out";
+  Stage last_stage = Stage::optimize;
+  bool stage_given = false;     // --stage was on the command line
+  std::string curvature = "auto"; // auto | jet | normal-cycle
+  double radius = 0;            // neighbourhood radius in mean edge lengths; 0: automatic
+  std::string cones = "auto";   // auto | none | FILE
+  double spacing = 0;           // grid spacing in mean edge lengths; 0: default
+  long quads = 0;               // approximate face count; 0: use spacing
+  int threads = 0;              // 0: all cores
+  bool quiet = false;
+  bool help = false;
+  bool version = false;
+};
+
+inline const char* usage_text()
+{
+  return "usage: qiso [INPUT] [-o OUTDIR] [--stage curvature|layout|remesh|optimize]\n"
+         "            [--curvature auto|jet|normal-cycle] [--radius R] [--cones auto|none|FILE]\n"
+         "            [--spacing H | --quads N] [--threads N] [--quiet]\n"
+         "\n"
+         "Curvature-aligned quad layout and S-isothermic optimisation of a triangulated disk.\n"
+         "INPUT is an OFF, OBJ or PLY mesh; without it qiso runs on its bundled roof mesh.\n"
+         "\n"
+         "  -o, --output OUTDIR   output directory (default qiso-out)\n"
+         "  --stage S             stop after stage S (default: the whole pipeline)\n"
+         "  --curvature M         principal curvature estimator (default auto: adaptive jet fit)\n"
+         "  --radius R            estimator neighbourhood in mean edge lengths (default: adaptive)\n"
+         "  --cones C             cone singularities: auto (default), none, or a file of lines\n"
+         "                        'vertex_index curvature_over_pi'\n"
+         "  --spacing H           quad grid spacing in mean input edge lengths\n"
+         "  --quads N             approximate number of quads (instead of --spacing)\n"
+         "  --threads N           worker threads (default: all cores)\n"
+         "  --quiet               no progress on stderr\n"
+         "  -h, --help            this text\n"
+         "  --version             the version\n";
+}
+
+namespace internal {
+
+inline double parse_positive_number(const std::string& option, const std::string& text)
+{
+  errno = 0;
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if(text.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(value) || value <= 0)
+    throw Usage_error(option + " needs a positive number, got '" + text + "'");
+  return value;
+}
+
+inline long parse_positive_integer(const std::string& option, const std::string& text)
+{
+  errno = 0;
+  char* end = nullptr;
+  const long value = std::strtol(text.c_str(), &end, 10);
+  if(text.empty() || *end != '\0' || errno == ERANGE || value <= 0)
+    throw Usage_error(option + " needs a positive integer, got '" + text + "'");
+  return value;
+}
+
+} // namespace internal
+
+inline Options parse_options(const std::vector<std::string>& args)
+{
+  Options o;
+  bool have_input = false;
+  for(std::size_t i = 0; i < args.size(); ++i)
+  {
+    const std::string& a = args[i];
+    auto value = [&]() -> const std::string& {
+      if(i + 1 >= args.size()) throw Usage_error(a + " needs a value");
+      return args[++i];
+    };
+    if(a == "-h" || a == "--help") o.help = true;
+    else if(a == "--version") o.version = true;
+    else if(a == "-o" || a == "--output") o.output_directory = value();
+    else if(a == "--stage")
+    {
+      const std::string& s = value();
+      if(s == "curvature") o.last_stage = Stage::curvature;
+      else if(s == "layout") o.last_stage = Stage::layout;
+      else if(s == "remesh") o.last_stage = Stage::remesh;
+      else if(s == "optimize" || s == "all") o.last_stage = Stage::optimize;
+      else throw Usage_error("unknown stage '" + s + "' (curvature, layout, remesh or optimize)");
+      o.stage_given = true;
+    }
+    else if(a == "--curvature")
+    {
+      o.curvature = value();
+      if(o.curvature != "auto" && o.curvature != "jet" && o.curvature != "normal-cycle")
+        throw Usage_error("unknown curvature estimator '" + o.curvature + "' (auto, jet or normal-cycle)");
+    }
+    else if(a == "--radius") o.radius = internal::parse_positive_number(a, value());
+    else if(a == "--cones") o.cones = value();
+    else if(a == "--spacing") o.spacing = internal::parse_positive_number(a, value());
+    else if(a == "--quads") o.quads = internal::parse_positive_integer(a, value());
+    else if(a == "--threads") o.threads = int(internal::parse_positive_integer(a, value()));
+    else if(a == "--quiet" || a == "-q") o.quiet = true;
+    else if(!a.empty() && a[0] == '-' && a != "-") throw Usage_error("unknown option '" + a + "'");
+    else
+    {
+      if(have_input) throw Usage_error("more than one input mesh given ('" + o.input + "' and '" + a + "')");
+      o.input = a;
+      have_input = true;
+    }
+  }
+  if(o.spacing > 0 && o.quads > 0) throw Usage_error("--spacing and --quads exclude each other");
+  if(o.output_directory.empty()) throw Usage_error("-o needs a directory name");
+  return o;
+}
+
+} // namespace qiso
+
+#endif // QISO_OPTIONS_H

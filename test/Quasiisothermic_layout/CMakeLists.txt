@@ -1,0 +1,29 @@
+# Tests, the reference-surface generator and the benchmark.
+#
+# Tests are grouped into a few executables, one per pipeline stage, because every
+# translation unit that includes CGAL takes long to compile.
+
+set(QISO_TEST_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+add_executable(qiso_reference_mesh make_reference_mesh.cpp)
+target_include_directories(qiso_reference_mesh PRIVATE ${QISO_TEST_INCLUDE})
+target_link_libraries(qiso_reference_mesh PRIVATE Quasiisothermic_layout)
+
+if(QISO_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+
+  # qiso_add_test(NAME source...): one GoogleTest executable, registered with CTest.
+  function(qiso_add_test name)
+    add_executable(${name} ${ARGN})
+    target_include_directories(${name} PRIVATE ${QISO_TEST_INCLUDE})
+    target_link_libraries(${name} PRIVATE Quasiisothermic_layout GTest::gtest GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE
+      QISO_EXECUTABLE="$<TARGET_FILE:qiso>"
+      QISO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_dependencies(${name} qiso)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 1800)
+  endfunction()
+
+  qiso_add_test(test_reference_surfaces test_reference_surfaces.cpp)
+endif()

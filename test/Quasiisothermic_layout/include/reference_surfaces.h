@@ -1,0 +1,787 @@
+// Copyright (c) 2026 The Quasiisothermic_layout authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// Analytic reference surfaces for tests and benchmarks: smooth charts X(s,t) sampled on
+// irregular (Poisson-disk, constrained Delaunay) triangulations of planar domains, with
+// the exact principal curvatures and directions at every vertex, the exact umbilics and
+// their indices, and, for isothermic charts, the exact isothermic coordinates (s,t).
+//
+// Sign conventions follow the package: the normal is Xs x Xt (counterclockwise triangles
+// in the (s,t) plane), and a curvature is positive where the surface bends towards it
+// (the convention of CGAL::Monge_via_jet_fitting).
+
+#ifndef QISO_TEST_REFERENCE_SURFACES_H
+#define QISO_TEST_REFERENCE_SURFACES_H
+
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/boost/graph/Euler_operations.h>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
+#include <memory>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace Reference_surfaces {
+
+using Vec2 = Eigen::Vector2d;
+using Vec3 = Eigen::Vector3d;
+constexpr double pi = 3.14159265358979323846;
+
+// ---------------------------------------------------------------------------------------
+// Second-order forward-mode jets in two variables, so that every chart is written once
+// and its first and second derivatives are exact to round-off.
+// ---------------------------------------------------------------------------------------
+struct Jet
+{
+  double v = 0;           // value
+  double d[2] = {0, 0};   // d/ds, d/dt
+  double h[3] = {0, 0, 0};// d2/ds2, d2/dsdt, d2/dt2
+
+  Jet() = default;
+  Jet(double value) : v(value) {}
+  static Jet variable(double value, int i)
+  {
+    Jet j(value);
+    j.d[i] = 1;
+    return j;
+  }
+};
+
+inline Jet chain(const Jet& a, double f, double df, double ddf)
+{
+  Jet r;
+  r.v = f;
+  r.d[0] = df * a.d[0];
+  r.d[1] = df * a.d[1];
+  r.h[0] = df * a.h[0] + ddf * a.d[0] * a.d[0];
+  r.h[1] = df * a.h[1] + ddf * a.d[0] * a.d[1];
+  r.h[2] = df * a.h[2] + ddf * a.d[1] * a.d[1];
+  return r;
+}
+inline Jet operator+(const Jet& a, const Jet& b)
+{
+  Jet r;
+  r.v = a.v + b.v;
+  for(int i = 0; i < 2; ++i) r.d[i] = a.d[i] + b.d[i];
+  for(int i = 0; i < 3; ++i) r.h[i] = a.h[i] + b.h[i];
+  return r;
+}
+inline Jet operator-(const Jet& a) { return chain(a, -a.v, -1, 0); }
+inline Jet operator-(const Jet& a, const Jet& b) { return a + (-b); }
+inline Jet operator*(const Jet& a, const Jet& b)
+{
+  Jet r;
+  r.v = a.v * b.v;
+  for(int i = 0; i < 2; ++i) r.d[i] = a.v * b.d[i] + b.v * a.d[i];
+  r.h[0] = a.v * b.h[0] + b.v * a.h[0] + 2 * a.d[0] * b.d[0];
+  r.h[1] = a.v * b.h[1] + b.v * a.h[1] + a.d[0] * b.d[1] + a.d[1] * b.d[0];
+  r.h[2] = a.v * b.h[2] + b.v * a.h[2] + 2 * a.d[1] * b.d[1];
+  return r;
+}
+inline Jet inverse(const Jet& a) { return chain(a, 1 / a.v, -1 / (a.v * a.v), 2 / (a.v * a.v * a.v)); }
+inline Jet operator/(const Jet& a, const Jet& b) { return a * inverse(b); }
+inline Jet sin(const Jet& a) { return chain(a, std::sin(a.v), std::cos(a.v), -std::sin(a.v)); }
+inline Jet cos(const Jet& a) { return chain(a, std::cos(a.v), -std::sin(a.v), -std::cos(a.v)); }
+inline Jet exp(const Jet& a)
+{
+  double e = std::exp(a.v);
+  return chain(a, e, e, e);
+}
+inline Jet sinh(const Jet& a) { return chain(a, std::sinh(a.v), std::cosh(a.v), std::sinh(a.v)); }
+inline Jet cosh(const Jet& a) { return chain(a, std::cosh(a.v), std::sinh(a.v), std::cosh(a.v)); }
+inline Jet sqrt(const Jet& a)
+{
+  double s = std::sqrt(a.v);
+  return chain(a, s, 0.5 / s, -0.25 / (s * a.v));
+}
+inline Jet square(const Jet& a) { return a * a; }
+
+using Jet3 = std::array<Jet, 3>;
+
+// ---------------------------------------------------------------------------------------
+// Exact differential geometry of a chart at one point.
+// ---------------------------------------------------------------------------------------
+
+/// Exact principal data at a point; `dmax` and `dmin` are unit tangent vectors with
+/// (dmin, dmax, normal) positively oriented, as the layout maps them to the (u, v) axes.
+struct Principal_frame
+{
+  double kmax = 0, kmin = 0;
+  Vec3 dmax = Vec3::Zero(), dmin = Vec3::Zero(), normal = Vec3::Zero();
+  /// Parameter-plane direction of `dmax`: the (ds, dt) vector with X_s ds + X_t dt = dmax.
+  Vec2 dmax_st = Vec2::Zero();
+};
+
+struct Chart_point
+{
+  Vec3 X, Xs, Xt, Xss, Xst, Xtt;
+};
+
+inline Chart_point chart_point_from_jets(const Jet3& p)
+{
+  Chart_point c;
+  for(int k = 0; k < 3; ++k)
+  {
+    c.X[k] = p[k].v;
+    c.Xs[k] = p[k].d[0];
+    c.Xt[k] = p[k].d[1];
+    c.Xss[k] = p[k].h[0];
+    c.Xst[k] = p[k].h[1];
+    c.Xtt[k] = p[k].h[2];
+  }
+  return c;
+}
+
+/// Second fundamental form in the orthonormal tangent frame (e1 = Xs/|Xs|, e2 = n x e1),
+/// i.e. the matrix of the shape operator in that frame.
+inline Eigen::Matrix2d shape_operator_in_frame(const Chart_point& c, Vec3* e1_out = nullptr,
+                                               Vec3* e2_out = nullptr, Vec3* n_out = nullptr)
+{
+  const Vec3 n = c.Xs.cross(c.Xt).normalized();
+  const Vec3 e1 = c.Xs.normalized();
+  const Vec3 e2 = n.cross(e1);
+  // Express e1, e2 in the chart basis: e = a Xs + b Xt.
+  Eigen::Matrix2d Ic;
+  Ic << c.Xs.dot(c.Xs), c.Xs.dot(c.Xt), c.Xs.dot(c.Xt), c.Xt.dot(c.Xt);
+  Eigen::Matrix2d IIc;
+  IIc << c.Xss.dot(n), c.Xst.dot(n), c.Xst.dot(n), c.Xtt.dot(n);
+  Eigen::Matrix<double, 2, 2> A; // columns: coordinates of e1, e2 in (Xs, Xt)
+  for(int k = 0; k < 2; ++k)
+  {
+    const Vec3& e = k == 0 ? e1 : e2;
+    Vec2 rhs(c.Xs.dot(e), c.Xt.dot(e));
+    A.col(k) = Ic.ldlt().solve(rhs);
+  }
+  if(e1_out) *e1_out = e1;
+  if(e2_out) *e2_out = e2;
+  if(n_out) *n_out = n;
+  return A.transpose() * IIc * A;
+}
+
+inline Principal_frame principal_frame(const Chart_point& c)
+{
+  Vec3 e1, e2, n;
+  const Eigen::Matrix2d B = shape_operator_in_frame(c, &e1, &e2, &n);
+  const double mean = 0.5 * (B(0, 0) + B(1, 1));
+  const double a = 0.5 * (B(0, 0) - B(1, 1)), b = B(0, 1);
+  const double rad = std::hypot(a, b);
+  Principal_frame f;
+  f.kmax = mean + rad;
+  f.kmin = mean - rad;
+  const double phi = 0.5 * std::atan2(b, a); // angle of dmax from e1
+  f.dmax = std::cos(phi) * e1 + std::sin(phi) * e2;
+  f.normal = n;
+  f.dmin = f.dmax.cross(n); // (dmin, dmax, n) positively oriented
+  Eigen::Matrix<double, 3, 2> J;
+  J.col(0) = c.Xs;
+  J.col(1) = c.Xt;
+  f.dmax_st = (J.transpose() * J).ldlt().solve(J.transpose() * f.dmax);
+  return f;
+}
+
+// ---------------------------------------------------------------------------------------
+// Domains and surfaces.
+// ---------------------------------------------------------------------------------------
+
+/// A closed, counterclockwise boundary curve of a planar parameter domain. A polygon keeps
+/// its corners as mesh vertices; a smooth curve is given densely and resampled freely.
+struct Domain
+{
+  std::vector<Vec2> boundary;
+  bool polygon = false;
+
+  static Domain disk(Vec2 c, double rs, double rt = -1)
+  {
+    if(rt < 0) rt = rs;
+    Domain d;
+    const int n = 2048;
+    for(int i = 0; i < n; ++i)
+    {
+      double a = 2 * pi * i / n;
+      d.boundary.push_back(c + Vec2(rs * std::cos(a), rt * std::sin(a)));
+    }
+    return d;
+  }
+  static Domain from_polygon(std::vector<Vec2> corners)
+  {
+    Domain d;
+    d.boundary = std::move(corners);
+    d.polygon = true;
+    return d;
+  }
+  static Domain star_curve(Vec2 c, const std::function<double(double)>& radius,
+                           double stretch_s = 1, double stretch_t = 1)
+  {
+    Domain d;
+    const int n = 4096;
+    for(int i = 0; i < n; ++i)
+    {
+      double a = 2 * pi * i / n, r = radius(a);
+      d.boundary.push_back(c + Vec2(stretch_s * r * std::cos(a), stretch_t * r * std::sin(a)));
+    }
+    return d;
+  }
+  bool contains(const Vec2& p) const
+  {
+    bool inside = false;
+    for(std::size_t i = 0, j = boundary.size() - 1; i < boundary.size(); j = i++)
+    {
+      const Vec2 &a = boundary[i], &b = boundary[j];
+      if((a.y() > p.y()) != (b.y() > p.y()) &&
+         p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
+        inside = !inside;
+    }
+    return inside;
+  }
+};
+
+/// One analytic surface patch: a chart over a domain.
+struct Surface
+{
+  std::string name;
+  /// True when (s,t) are isothermic coordinates: conformal and curvature-line.
+  bool isothermic = false;
+  Domain domain;
+  std::function<Jet3(const Jet&, const Jet&)> chart;
+
+  Chart_point evaluate(double s, double t) const
+  {
+    return chart_point_from_jets(chart(Jet::variable(s, 0), Jet::variable(t, 1)));
+  }
+  Vec3 position(double s, double t) const { return evaluate(s, t).X; }
+  Principal_frame frame(double s, double t) const { return principal_frame(evaluate(s, t)); }
+};
+
+inline Jet3 enneper_chart(const Jet& s, const Jet& t)
+{
+  return {s - s * s * s * (1.0 / 3) + s * t * t, -t + t * t * t * (1.0 / 3) - s * s * t, s * s - t * t};
+}
+
+inline Jet3 catenoid_chart(const Jet& s, const Jet& t)
+{
+  return {cosh(s) * cos(t), cosh(s) * sin(t), s};
+}
+
+/// Torus of radii R > r in isothermic coordinates (sigma, theta): the meridian angle phi
+/// satisfies tan(phi/2) = k tan(x), x = sigma sqrt(R^2 - r^2) / (2r), k = sqrt((R+r)/(R-r)).
+inline Jet3 torus_chart(const Jet& sigma, const Jet& theta, double R, double r)
+{
+  const double k = std::sqrt((R + r) / (R - r));
+  const Jet x = sigma * (std::sqrt(R * R - r * r) / (2 * r));
+  const Jet c = cos(x), s = sin(x);
+  const Jet den = c * c + k * k * s * s;
+  const Jet cphi = (c * c - k * k * s * s) / den;
+  const Jet sphi = (2 * k) * s * c / den;
+  const Jet rho = R + r * cphi;
+  return {rho * cos(theta), rho * sin(theta), r * sphi};
+}
+
+inline Jet3 graph_chart(const Jet& x, const Jet& y, const std::function<Jet(const Jet&, const Jet&)>& f)
+{
+  return {x, y, f(x, y)};
+}
+
+/// A roof-like height field: a dome whose apex region holds two lemons (index +1/2, on the
+/// y axis) and two localised monkey-saddle terms Re((z - z_k)^3) on its long flanks, whose
+/// traceless Hessian winds like conj(z): two stars (index -1/2, on the x axis).
+inline Jet roof_height(const Jet& x, const Jet& y)
+{
+  Jet height = 0.55 * exp(-(0.5 * x * x + 0.3 * y * y));
+  const double centre[2] = {-1.2, 1.2}, sign[2] = {-1, 1};
+  for(int k = 0; k < 2; ++k)
+  {
+    const Jet u = x - centre[k], v = y;
+    height = height + (0.2 * sign[k]) * exp(-(u * u + v * v)) * (u * u * u - 3.0 * u * v * v);
+  }
+  return height;
+}
+
+/// The named reference surfaces. Isothermic charts: enneper, enneper-polygon, catenoid,
+/// catenoid-polygon, torus, torus-polygon. Two umbilics: paraboloid, ellipsoid. Roof-like
+/// field with lemons and stars over a non-convex footprint: roof.
+inline Surface make_surface(const std::string& name)
+{
+  Surface S;
+  S.name = name;
+  if(name == "enneper" || name == "enneper-polygon")
+  {
+    S.isothermic = true;
+    S.chart = enneper_chart;
+    S.domain = name == "enneper" ? Domain::disk(Vec2(0, 0), 1.2)
+                                 : Domain::from_polygon({Vec2(-1.1, -0.9), Vec2(0.9, -1.0), Vec2(1.15, 0.3),
+                                                         Vec2(0.1, 1.1), Vec2(-1.0, 0.6)});
+  }
+  else if(name == "catenoid" || name == "catenoid-polygon")
+  {
+    S.isothermic = true;
+    S.chart = catenoid_chart;
+    S.domain = name == "catenoid" ? Domain::disk(Vec2(0, 0), 1.0, 1.3)
+                                  : Domain::from_polygon({Vec2(-1.0, -1.2), Vec2(1.0, -1.2), Vec2(0.9, 1.2),
+                                                          Vec2(-0.1, 1.4), Vec2(-1.0, 1.0)});
+  }
+  else if(name == "torus" || name == "torus-polygon")
+  {
+    // sigma in about [-0.35, 2.35] covers phi from about -0.3 pi (outside, K > 0) to
+    // 1.2 pi (inside, K < 0).
+    S.isothermic = true;
+    S.chart = [](const Jet& s, const Jet& t) { return torus_chart(s, t, 2.0, 1.0); };
+    S.domain = name == "torus" ? Domain::disk(Vec2(1.0, 0), 1.3, 0.65)
+                               : Domain::from_polygon({Vec2(-0.3, -0.6), Vec2(2.3, -0.55), Vec2(2.3, 0.5),
+                                                       Vec2(0.9, 0.7), Vec2(-0.3, 0.55)});
+  }
+  else if(name == "paraboloid")
+  {
+    S.chart = [](const Jet& x, const Jet& y) {
+      return graph_chart(x, y, [](const Jet& a, const Jet& b) { return 2.0 * a * a + b * b; });
+    };
+    S.domain = Domain::from_polygon({Vec2(-0.5, -0.5), Vec2(0.5, -0.5), Vec2(0.5, 0.5), Vec2(-0.5, 0.5)});
+  }
+  else if(name == "ellipsoid")
+  {
+    // Semi-axes a > b > c; umbilics at x = +-a sqrt((a^2-b^2)/(a^2-c^2)) on y = 0.
+    const double a = 1.5, b = 1.35, c = 0.75;
+    S.chart = [a, b, c](const Jet& x, const Jet& y) {
+      return graph_chart(x, y, [a, b, c](const Jet& u, const Jet& v) {
+        return c * sqrt(1.0 - u * u * (1 / (a * a)) - v * v * (1 / (b * b)));
+      });
+    };
+    S.domain = Domain::disk(Vec2(0, 0), 0.8 * a, 0.8 * b);
+  }
+  else if(name == "roof")
+  {
+    S.chart = [](const Jet& x, const Jet& y) { return graph_chart(x, y, roof_height); };
+    // A bean-shaped footprint whose long sides are pulled in at the waist (non-convex).
+    const int n = 4096;
+    for(int i = 0; i < n; ++i)
+    {
+      const double a = 2 * pi * i / n, x = 1.85 * std::cos(a);
+      const double y = 1.05 * std::sin(a) * (1.0 - 0.3 * std::exp(-2.0 * x * x));
+      S.domain.boundary.push_back(Vec2(x, y));
+    }
+  }
+  else
+    throw std::invalid_argument("unknown reference surface '" + name + "'");
+  return S;
+}
+
+inline std::vector<std::string> isothermic_surface_names()
+{
+  return {"enneper", "enneper-polygon", "catenoid", "catenoid-polygon", "torus", "torus-polygon"};
+}
+inline std::vector<std::string> all_surface_names()
+{
+  auto v = isothermic_surface_names();
+  v.insert(v.end(), {"paraboloid", "ellipsoid", "roof"});
+  return v;
+}
+
+// ---------------------------------------------------------------------------------------
+// Umbilics: zeros of the traceless shape operator, with the index of the line field.
+// ---------------------------------------------------------------------------------------
+
+struct Umbilic
+{
+  Vec2 st;
+  Vec3 position;
+  int twice_index; // +1: lemon or monstar (index +1/2), -1: star (index -1/2)
+};
+
+/// The traceless part of the shape operator as a complex number a + ib in the smooth frame
+/// (Xs/|Xs|, n x Xs/|Xs|). It vanishes exactly at umbilics; dmax makes the angle arg/2.
+inline Vec2 traceless_shape(const Surface& S, const Vec2& p)
+{
+  Eigen::Matrix2d B = shape_operator_in_frame(S.evaluate(p.x(), p.y()));
+  return Vec2(0.5 * (B(0, 0) - B(1, 1)), B(0, 1));
+}
+
+/// Winding number of the traceless shape operator around a small circle, i.e. twice the
+/// index of the curvature line field at `p`.
+inline int twice_index_at(const Surface& S, const Vec2& p, double radius)
+{
+  const int n = 256;
+  double total = 0;
+  Vec2 w0 = traceless_shape(S, p + Vec2(radius, 0));
+  double prev = std::atan2(w0.y(), w0.x());
+  for(int i = 1; i <= n; ++i)
+  {
+    double a = 2 * pi * i / n;
+    Vec2 w = traceless_shape(S, p + radius * Vec2(std::cos(a), std::sin(a)));
+    double cur = std::atan2(w.y(), w.x());
+    double d = cur - prev;
+    while(d > pi) d -= 2 * pi;
+    while(d < -pi) d += 2 * pi;
+    total += d;
+    prev = cur;
+  }
+  return static_cast<int>(std::lround(total / (2 * pi)));
+}
+
+/// All umbilics inside the domain, found by a dense seed grid and Newton refinement to
+/// round-off on the traceless shape operator.
+inline std::vector<Umbilic> find_umbilics(const Surface& S)
+{
+  Vec2 lo = S.domain.boundary[0], hi = lo;
+  for(const Vec2& p : S.domain.boundary)
+  {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const int n = 120;
+  const Vec2 step = (hi - lo) / n;
+  const double fd = 1e-6 * step.norm();
+  std::vector<Umbilic> found;
+  for(int i = 0; i <= n; ++i)
+    for(int j = 0; j <= n; ++j)
+    {
+      Vec2 p = lo + Vec2(i * step.x(), j * step.y());
+      if(!S.domain.contains(p)) continue;
+      // Newton with a finite-difference Jacobian; seeds far from a zero are discarded.
+      bool ok = false;
+      for(int it = 0; it < 40; ++it)
+      {
+        Vec2 w = traceless_shape(S, p);
+        Eigen::Matrix2d J;
+        J.col(0) = (traceless_shape(S, p + Vec2(fd, 0)) - traceless_shape(S, p - Vec2(fd, 0))) / (2 * fd);
+        J.col(1) = (traceless_shape(S, p + Vec2(0, fd)) - traceless_shape(S, p - Vec2(0, fd))) / (2 * fd);
+        if(std::abs(J.determinant()) < 1e-300) break;
+        Vec2 dp = -J.fullPivLu().solve(w);
+        if(dp.norm() > 2 * step.norm()) dp *= 2 * step.norm() / dp.norm();
+        p += dp;
+        if(!S.domain.contains(p)) break;
+        if(dp.norm() < 1e-13 * (1 + p.norm())) { ok = true; break; }
+      }
+      if(!ok || traceless_shape(S, p).norm() > 1e-9) continue;
+      bool duplicate = false;
+      for(const Umbilic& u : found)
+        if((u.st - p).norm() < 1e-6) duplicate = true;
+      if(duplicate) continue;
+      found.push_back({p, S.position(p.x(), p.y()), twice_index_at(S, p, 0.02 * step.norm())});
+    }
+  std::sort(found.begin(), found.end(), [](const Umbilic& a, const Umbilic& b) {
+    return a.st.x() != b.st.x() ? a.st.x() < b.st.x() : a.st.y() < b.st.y();
+  });
+  return found;
+}
+
+// ---------------------------------------------------------------------------------------
+// Irregular triangulations of the domain.
+// ---------------------------------------------------------------------------------------
+
+/// A triangulated reference patch with exact ground truth per vertex.
+struct Reference_mesh
+{
+  std::string name;
+  bool isothermic = false;
+  std::vector<Vec3> points;
+  std::vector<std::array<int, 3>> triangles; // counterclockwise in (s,t)
+  std::vector<Vec2> parameters;              // (s,t) of every vertex
+  std::vector<Principal_frame> frames;       // exact principal frame of every vertex
+  std::vector<Umbilic> umbilics;             // exact umbilics inside the domain
+
+  double mean_edge_length() const
+  {
+    double sum = 0;
+    std::size_t n = 0;
+    for(const auto& t : triangles)
+      for(int k = 0; k < 3; ++k)
+      {
+        sum += (points[t[k]] - points[t[(k + 1) % 3]]).norm();
+        ++n;
+      }
+    return n ? sum / n : 0;
+  }
+  double bbox_diagonal() const
+  {
+    Vec3 lo = points[0], hi = points[0];
+    for(const Vec3& p : points)
+    {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    return (hi - lo).norm();
+  }
+};
+
+namespace internal {
+
+// Local area scale of the chart: sqrt(det I).
+inline double area_scale(const Surface& S, const Vec2& p)
+{
+  Chart_point c = S.evaluate(p.x(), p.y());
+  return c.Xs.cross(c.Xt).norm();
+}
+
+// Boundary samples at roughly constant surface spacing h; polygon corners are kept.
+inline std::vector<Vec2> sample_boundary(const Surface& S, double h)
+{
+  const auto& B = S.domain.boundary;
+  std::vector<Vec2> out;
+  auto resample = [&](const std::vector<Vec2>& poly, bool closed) {
+    // Arc length on the surface along the polyline.
+    std::vector<double> len(1, 0.0);
+    const std::size_t m = poly.size() + (closed ? 1 : 0) - 1;
+    for(std::size_t i = 0; i < m; ++i)
+    {
+      const Vec2 &a = poly[i], &b = poly[(i + 1) % poly.size()];
+      double segment = 0;
+      const int sub = 8;
+      for(int k = 0; k < sub; ++k)
+      {
+        Vec2 p = a + (b - a) * (k / double(sub)), q = a + (b - a) * ((k + 1) / double(sub));
+        segment += (S.position(q.x(), q.y()) - S.position(p.x(), p.y())).norm();
+      }
+      len.push_back(len.back() + segment);
+    }
+    const int count = std::max(closed ? 3 : 1, int(std::lround(len.back() / h)));
+    std::size_t seg = 0;
+    for(int k = 0; k < count; ++k)
+    {
+      double target = len.back() * k / count;
+      while(seg + 1 < len.size() - 1 && len[seg + 1] < target) ++seg;
+      double w = (target - len[seg]) / std::max(1e-300, len[seg + 1] - len[seg]);
+      const Vec2 &a = poly[seg], &b = poly[(seg + 1) % poly.size()];
+      out.push_back(a + w * (b - a));
+    }
+  };
+  if(S.domain.polygon)
+  {
+    // Each side separately, starting at its corner.
+    for(std::size_t i = 0; i < B.size(); ++i)
+    {
+      std::vector<Vec2> side;
+      const Vec2 &a = B[i], &b = B[(i + 1) % B.size()];
+      const int dense = 256;
+      for(int k = 0; k <= dense; ++k) side.push_back(a + (b - a) * (k / double(dense)));
+      resample(side, false);
+    }
+  }
+  else
+    resample(B, true);
+  return out;
+}
+
+} // namespace internal
+
+/// Samples `surface` on an irregular triangulation with about `target_vertices` vertices:
+/// Poisson-disk points at roughly uniform surface spacing, a constrained Delaunay
+/// triangulation of the domain, then the chart. Deterministic for a given `seed`.
+inline Reference_mesh make_reference_mesh(const Surface& S, int target_vertices, unsigned seed = 1)
+{
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
+  using Fb = CGAL::Constrained_triangulation_face_base_2<K, CGAL::Triangulation_face_base_with_info_2<int, K>>;
+  using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
+  using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
+
+  // Surface area, for the spacing that gives the requested vertex count.
+  Vec2 lo = S.domain.boundary[0], hi = lo;
+  for(const Vec2& p : S.domain.boundary)
+  {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const int quad = 200;
+  double area = 0, max_scale = 0, min_scale = std::numeric_limits<double>::max();
+  const Vec2 cell = (hi - lo) / quad;
+  for(int i = 0; i < quad; ++i)
+    for(int j = 0; j < quad; ++j)
+    {
+      Vec2 p = lo + Vec2((i + 0.5) * cell.x(), (j + 0.5) * cell.y());
+      if(!S.domain.contains(p)) continue;
+      double a = internal::area_scale(S, p);
+      area += a * cell.x() * cell.y();
+      max_scale = std::max(max_scale, a);
+      min_scale = std::min(min_scale, a);
+    }
+
+  Reference_mesh mesh;
+  double h = std::sqrt(area / (0.70 * target_vertices)); // Poisson-disk packing density
+  for(int attempt = 0; attempt < 3; ++attempt)
+  {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> uni(0, 1);
+    // Metric disk radius in the parameter plane: r(p) = h / sqrt(area scale).
+    auto radius = [&](const Vec2& p) { return h / std::sqrt(internal::area_scale(S, p)); };
+    const double rmin = h / std::sqrt(max_scale), rmax = h / std::sqrt(min_scale);
+    const Vec2 ext = hi - lo;
+    const int gx = std::max(1, int(ext.x() / rmin) + 1), gy = std::max(1, int(ext.y() / rmin) + 1);
+    std::vector<std::vector<int>> grid(std::size_t(gx) * gy);
+    std::vector<Vec2> pts;
+    std::vector<double> rad;
+    auto cell_of = [&](const Vec2& p) {
+      int i = std::clamp(int((p.x() - lo.x()) / rmin), 0, gx - 1);
+      int j = std::clamp(int((p.y() - lo.y()) / rmin), 0, gy - 1);
+      return std::make_pair(i, j);
+    };
+    auto far_enough = [&](const Vec2& p, double r, double factor) {
+      auto [ci, cj] = cell_of(p);
+      const int reach = int(std::ceil(std::max(r, rmax) * factor / rmin));
+      for(int i = std::max(0, ci - reach); i <= std::min(gx - 1, ci + reach); ++i)
+        for(int j = std::max(0, cj - reach); j <= std::min(gy - 1, cj + reach); ++j)
+          for(int q : grid[std::size_t(i) * gy + j])
+            if((pts[q] - p).norm() < factor * 0.5 * (r + rad[q])) return false;
+      return true;
+    };
+    auto add = [&](const Vec2& p, double r) {
+      auto [i, j] = cell_of(p);
+      grid[std::size_t(i) * gy + j].push_back(int(pts.size()));
+      pts.push_back(p);
+      rad.push_back(r);
+    };
+    const std::vector<Vec2> boundary = internal::sample_boundary(S, h);
+    for(const Vec2& p : boundary) add(p, radius(p));
+    const std::size_t nb = pts.size();
+    const std::size_t candidates = std::size_t(40) * target_vertices;
+    for(std::size_t c = 0; c < candidates; ++c)
+    {
+      Vec2 p(lo.x() + ext.x() * uni(rng), lo.y() + ext.y() * uni(rng));
+      if(!S.domain.contains(p)) continue;
+      double r = radius(p);
+      if(far_enough(p, r, 1.0)) add(p, r);
+    }
+
+    CDT cdt;
+    std::vector<CDT::Vertex_handle> bv;
+    for(std::size_t i = 0; i < nb; ++i)
+    {
+      auto v = cdt.insert(K::Point_2(pts[i].x(), pts[i].y()));
+      v->info() = int(i);
+      bv.push_back(v);
+    }
+    for(std::size_t i = 0; i < nb; ++i) cdt.insert_constraint(bv[i], bv[(i + 1) % nb]);
+    for(std::size_t i = nb; i < pts.size(); ++i)
+      cdt.insert(K::Point_2(pts[i].x(), pts[i].y()))->info() = int(i);
+
+    // Faces inside the domain: flood fill from the infinite face, toggling at constraints.
+    for(auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info() = -1;
+    std::vector<CDT::Face_handle> stack{cdt.infinite_face()};
+    cdt.infinite_face()->info() = 0;
+    std::vector<CDT::Face_handle> next;
+    int level = 0;
+    while(!stack.empty())
+    {
+      while(!stack.empty())
+      {
+        CDT::Face_handle f = stack.back();
+        stack.pop_back();
+        for(int k = 0; k < 3; ++k)
+        {
+          CDT::Face_handle g = f->neighbor(k);
+          if(g->info() != -1) continue;
+          if(cdt.is_constrained(CDT::Edge(f, k)))
+          {
+            g->info() = level + 1;
+            next.push_back(g);
+          }
+          else
+          {
+            g->info() = level;
+            stack.push_back(g);
+          }
+        }
+      }
+      stack.swap(next);
+      ++level;
+    }
+
+    mesh = Reference_mesh();
+    mesh.name = S.name;
+    mesh.isothermic = S.isothermic;
+    std::vector<int> index(pts.size(), -1);
+    for(auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
+    {
+      if(f->info() % 2 != 1) continue;
+      std::array<int, 3> tri;
+      for(int k = 0; k < 3; ++k)
+      {
+        int i = f->vertex(k)->info();
+        if(index[i] < 0)
+        {
+          index[i] = int(mesh.parameters.size());
+          mesh.parameters.push_back(pts[i]);
+        }
+        tri[k] = index[i];
+      }
+      mesh.triangles.push_back(tri);
+    }
+    const double ratio = double(mesh.parameters.size()) / target_vertices;
+    if(std::abs(ratio - 1) < 0.04) break;
+    h *= std::sqrt(ratio);
+  }
+
+  for(const Vec2& p : mesh.parameters)
+  {
+    Chart_point c = S.evaluate(p.x(), p.y());
+    mesh.points.push_back(c.X);
+    mesh.frames.push_back(principal_frame(c));
+  }
+  mesh.umbilics = find_umbilics(S);
+  return mesh;
+}
+
+/// Displaces every vertex along its exact normal by a uniform random amount in
+/// [-fraction, fraction] times the mean edge length. The ground truth is left as it was:
+/// the noisy mesh is to be judged against the smooth surface.
+inline void add_normal_noise(Reference_mesh& mesh, double fraction, unsigned seed = 7)
+{
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> uni(-1, 1);
+  const double amplitude = fraction * mesh.mean_edge_length();
+  for(std::size_t i = 0; i < mesh.points.size(); ++i) mesh.points[i] += amplitude * uni(rng) * mesh.frames[i].normal;
+}
+
+/// Convenience: the named surface, triangulated, optionally with normal noise.
+inline Reference_mesh make_reference_mesh(const std::string& name, int target_vertices, double noise = 0,
+                                          unsigned seed = 1)
+{
+  Reference_mesh m = make_reference_mesh(make_surface(name), target_vertices, seed);
+  if(noise > 0) add_normal_noise(m, noise, seed + 1000);
+  return m;
+}
+
+/// Copies the mesh into any CGAL `MutableFaceGraph` with a vertex point map; the vertex
+/// order of the graph is the order of `mesh.points`.
+template <class PolygonMesh>
+void copy_to_polygon_mesh(const Reference_mesh& mesh, PolygonMesh& pm)
+{
+  using Point = typename boost::property_traits<
+    typename boost::property_map<PolygonMesh, CGAL::vertex_point_t>::type>::value_type;
+  using vertex_descriptor = typename boost::graph_traits<PolygonMesh>::vertex_descriptor;
+  auto vpm = get(CGAL::vertex_point, pm);
+  std::vector<vertex_descriptor> vs;
+  for(const Vec3& p : mesh.points)
+  {
+    vertex_descriptor v = add_vertex(pm);
+    put(vpm, v, Point(p.x(), p.y(), p.z()));
+    vs.push_back(v);
+  }
+  for(const auto& t : mesh.triangles)
+    CGAL::Euler::add_face(std::vector<vertex_descriptor>{vs[t[0]], vs[t[1]], vs[t[2]]}, pm);
+}
+
+inline void write_off(const Reference_mesh& mesh, const std::string& path)
+{
+  std::ofstream out(path);
+  out.precision(17);
+  out << "OFF\n" << mesh.points.size() << ' ' << mesh.triangles.size() << " 0\n";
+  for(const Vec3& p : mesh.points) out << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+  for(const auto& t : mesh.triangles) out << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
+  if(!out) throw std::runtime_error("cannot write " + path);
+}
+
+} // namespace Reference_surfaces
+
+#endif // QISO_TEST_REFERENCE_SURFACES_H
