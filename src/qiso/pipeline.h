@@ -17,6 +17,8 @@
 #include <cstdio>
 #include <iostream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -63,6 +65,11 @@ struct Pipeline
   double bbox_diagonal = 0;
   Json report = Json::object();
   Progress progress{true};
+
+  // Results handed from stage to stage that are not per-element property maps.
+  std::vector<std::pair<Mesh::Vertex_index, double>> cones; // (vertex, curvature / pi), layout stage
+  Mesh quads;                                                // remesh stage
+  Mesh s_isothermic;                                         // optimize stage
 };
 
 /// Wall-clock timer for a stage.

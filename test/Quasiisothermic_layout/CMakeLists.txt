@@ -27,3 +27,12 @@ if(QISO_BUILD_TESTS)
 
   qiso_add_test(test_reference_surfaces test_reference_surfaces.cpp)
 endif()
+
+if(QISO_BUILD_BENCHMARK)
+  # The benchmark program; it prints its table, it asserts nothing.
+  add_executable(qiso_benchmark benchmark/qiso_benchmark.cpp)
+  target_include_directories(qiso_benchmark PRIVATE ${QISO_TEST_INCLUDE} ${PROJECT_SOURCE_DIR}/src/qiso)
+  target_link_libraries(qiso_benchmark PRIVATE Quasiisothermic_layout)
+  target_compile_definitions(qiso_benchmark PRIVATE QISO_EXECUTABLE="$<TARGET_FILE:qiso>")
+  add_dependencies(qiso_benchmark qiso)
+endif()

@@ -1,0 +1,94 @@
+// Copyright (c) 2026 The Quasiisothermic_layout authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+
+#ifndef CGAL_QUASIISOTHERMIC_LAYOUT_CURVATURE_LINE_ANGLES_H
+#define CGAL_QUASIISOTHERMIC_LAYOUT_CURVATURE_LINE_ANGLES_H
+
+#include <CGAL/Quasiisothermic_layout/internal/line_angles.h>
+
+#include <CGAL/Named_function_parameters.h>
+#include <CGAL/boost/graph/named_params_helper.h>
+#include <CGAL/boost/graph/helpers.h>
+
+#include <boost/graph/graph_traits.hpp>
+
+#include <cmath>
+
+namespace CGAL {
+namespace Quasiisothermic_layout {
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
+/// The angle of the edge vector `edge` against the curvature line `dmax` in the tangent
+/// plane with unit normal `normal`: the angle `alpha` in \f$(-\pi/2, \pi/2]\f$ with
+/// \f$\tan\alpha = \langle e, d_{min}\rangle / \langle e, d_{max}\rangle\f$, where
+/// \f$d_{min} = d_{max}\times n\f$.
+///
+/// This is the paper's eq. (1): in a parameterization with these angles, the maximal
+/// curvature line goes to the \f$v\f$ axis, the minimal one to the \f$u\f$ axis, and the
+/// image of the edge satisfies \f$\tan\alpha = \Delta u / \Delta v\f$. It depends neither on
+/// the orientation of the edge nor on the sign of `dmax`.
+template <class Vector_3>
+double curvature_line_angle(const Vector_3& edge, const Vector_3& dmax, const Vector_3& normal)
+{
+  const Vector_3 dmin = CGAL::cross_product(dmax, normal);
+  return internal::line_angle(CGAL::to_double(edge * dmin), CGAL::to_double(edge * dmax));
+}
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
+/// Computes, for every edge, the angle \f$\alpha\in(-\pi/2, \pi/2]\f$ from the maximal
+/// curvature line to the edge, as `curvature_line_angle()` defines it.
+///
+/// The line at the edge is the mean of the lines `dmax` at its two vertices: both are
+/// projected into the plane of the edge (normal: the sum of the normals of its faces),
+/// and their angles against the edge are averaged as lines, i.e. on the doubled angle.
+///
+/// \tparam TriangleMesh a model of `FaceListGraph` and `EdgeListGraph`
+/// \tparam VertexDirectionMap a readable property map from vertices to `Vector_3`: the
+///         unit direction of maximal curvature (its sign does not matter)
+/// \tparam EdgeAngleMap a writable property map from edges to `double`
+/// \tparam NamedParameters a sequence of named parameters
+///
+/// \param tm the mesh, oriented: the orientation of its faces gives the normal
+/// \param dmax the maximal curvature directions
+/// \param alpha receives the angle of every edge
+/// \param np optional `vertex_point_map` and `geom_traits`
+template <class TriangleMesh, class VertexDirectionMap, class EdgeAngleMap,
+          class NamedParameters = parameters::Default_named_parameters>
+void compute_curvature_line_angles(const TriangleMesh& tm, VertexDirectionMap dmax, EdgeAngleMap alpha,
+                                   const NamedParameters& np = parameters::default_values())
+{
+  using parameters::choose_parameter;
+  using parameters::get_parameter;
+  using Traits = typename GetGeomTraits<TriangleMesh, NamedParameters>::type;
+  using Vector_3 = typename Traits::Vector_3;
+  using halfedge_descriptor = typename boost::graph_traits<TriangleMesh>::halfedge_descriptor;
+
+  const auto vpm = choose_parameter(get_parameter(np, internal_np::vertex_point), get_const_property_map(vertex_point, tm));
+
+  auto face_normal = [&](halfedge_descriptor h) {
+    const auto& a = get(vpm, source(h, tm));
+    const auto& b = get(vpm, target(h, tm));
+    const auto& c = get(vpm, target(next(h, tm), tm));
+    return CGAL::cross_product(Vector_3(a, b), Vector_3(a, c));
+  };
+
+  for(auto e : edges(tm))
+  {
+    const halfedge_descriptor h = halfedge(e, tm), o = opposite(h, tm);
+    Vector_3 n = CGAL::NULL_VECTOR;
+    if(!is_border(h, tm)) n = n + internal::unit(face_normal(h));
+    if(!is_border(o, tm)) n = n + internal::unit(face_normal(o));
+    n = internal::unit(n);
+    const Vector_3 edge(get(vpm, source(h, tm)), get(vpm, target(h, tm)));
+    const double a0 = curvature_line_angle(edge, internal::project_to_plane(get(dmax, source(h, tm)), n), n);
+    const double a1 = curvature_line_angle(edge, internal::project_to_plane(get(dmax, target(h, tm)), n), n);
+    put(alpha, e, internal::mean_line_angle(a0, a1));
+  }
+}
+
+} // namespace Quasiisothermic_layout
+} // namespace CGAL
+
+#endif // CGAL_QUASIISOTHERMIC_LAYOUT_CURVATURE_LINE_ANGLES_H
