@@ -9,6 +9,9 @@
 #define QISO_PIPELINE_H
 
 #include "input_mesh.h"
+
+#include <CGAL/Quasiisothermic_layout/Cone.h>
+
 #include "json.h"
 #include "options.h"
 #include "output_files.h"
@@ -67,7 +70,7 @@ struct Pipeline
   Progress progress{true};
 
   // Results handed from stage to stage that are not per-element property maps.
-  std::vector<std::pair<Mesh::Vertex_index, double>> cones; // (vertex, curvature / pi), layout stage
+  std::vector<CGAL::Quasiisothermic_layout::Cone<Mesh::Vertex_index>> cones; // layout stage
   Mesh quads;                                                // remesh stage
   Mesh s_isothermic;                                         // optimize stage
 };
