@@ -61,3 +61,16 @@ if(QISO_BUILD_TESTS OR QISO_BUILD_BENCHMARK)
   enable_testing()
   add_subdirectory(test/Quasiisothermic_layout)
 endif()
+
+# The manual: `cmake --build build --target doc` (needs doxygen; fails on any warning).
+find_package(Doxygen QUIET)
+if(DOXYGEN_FOUND)
+  set(QISO_DOC_OUTPUT ${CMAKE_BINARY_DIR}/doc)
+  configure_file(doc/Quasiisothermic_layout/Doxyfile.in ${CMAKE_BINARY_DIR}/Doxyfile @ONLY)
+  add_custom_target(doc
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${QISO_DOC_OUTPUT}
+    COMMAND ${DOXYGEN_EXECUTABLE} ${CMAKE_BINARY_DIR}/Doxyfile
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    COMMENT "Building the manual with Doxygen (warnings are errors)"
+    VERBATIM)
+endif()

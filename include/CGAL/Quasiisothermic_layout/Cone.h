@@ -22,7 +22,9 @@ namespace Quasiisothermic_layout {
 template <class VertexDescriptor>
 struct Cone
 {
+  /// The interior vertex that carries the cone.
   VertexDescriptor vertex;
+  /// Its curvature \f$2\pi - \Theta\f$ divided by \f$\pi\f$, for an angle sum \f$\Theta\f$.
   int curvature_over_pi = 0;
 };
 
