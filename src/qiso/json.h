@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <iomanip>
+#include <limits>
 #include <map>
 #include <memory>
 #include <ostream>
@@ -48,6 +49,13 @@ public:
   static Json object() { Json j; j.kind_ = Kind::object; return j; }
 
   Kind kind() const { return kind_; }
+  /// The value of a number or an integer; NaN for anything else.
+  double number() const
+  {
+    if(kind_ == Kind::number) return number_;
+    if(kind_ == Kind::integer) return double(integer_);
+    return std::numeric_limits<double>::quiet_NaN();
+  }
 
   /// Object member access; inserts a null member when missing (turns null into object).
   Json& operator[](const std::string& key)

@@ -1,0 +1,204 @@
+// Copyright (c) 2026 The Quasiisothermic_layout authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+
+#ifndef CGAL_QUASIISOTHERMIC_LAYOUT_BOUNDARY_ANGLES_H
+#define CGAL_QUASIISOTHERMIC_LAYOUT_BOUNDARY_ANGLES_H
+
+#include <CGAL/Quasiisothermic_layout/Cone.h>
+#include <CGAL/Quasiisothermic_layout/internal/line_angles.h>
+
+#include <CGAL/Named_function_parameters.h>
+#include <CGAL/boost/graph/helpers.h>
+#include <CGAL/boost/graph/iterator.h>
+#include <CGAL/boost/graph/named_params_helper.h>
+
+#include <boost/graph/graph_traits.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace CGAL {
+namespace Quasiisothermic_layout {
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
+/// Thrown when a set of cones cannot satisfy the Gauss-Bonnet relation with the boundary
+/// angles, or a cone is not a valid interior vertex.
+struct Gauss_bonnet_error : std::invalid_argument
+{
+  using std::invalid_argument::invalid_argument;
+};
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
+/// The boundary conditions of a curvature-aligned layout (paper Sec. 4.2) and their
+/// Gauss-Bonnet bookkeeping (Sec. 4.3).
+struct Boundary_angles_summary
+{
+  std::size_t boundary_vertices = 0;
+  double min_angle = 0, max_angle = 0, mean_angle = 0; ///< of the interior angles theta_j
+  /// max over boundary vertices of |theta_j - surface angle sum at j|; at most pi/2
+  double max_deviation_from_surface = 0;
+  /// \f$\sum_j (\pi - \theta_j)\f$: the total geodesic curvature of the boundary in the layout
+  double boundary_curvature = 0;
+  int boundary_curvature_over_pi = 0; ///< the same, an integer multiple of pi
+  int euler_characteristic = 0;       ///< V - E + F
+  /// \f$2\chi - \f$ `boundary_curvature_over_pi`: the total cone curvature, in units of pi,
+  /// that Gauss-Bonnet requires in the interior
+  int required_cone_curvature_over_pi = 0;
+};
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
+/// The interior angle that the layout must have at a boundary vertex, given the line
+/// angles of its incoming and outgoing boundary edges (the boundary walked with the
+/// surface on the left) and the surface angle sum there.
+///
+/// An edge with line angle \f$\alpha\f$ has the direction \f$\pi/2 - \alpha\f$ (mod
+/// \f$\pi\f$) in the plane (\f$\tan\alpha = \Delta u/\Delta v\f$). The exterior turn from the
+/// incoming to the outgoing edge is therefore \f$\alpha_{in} - \alpha_{out}\f$ and the interior
+/// angle \f$\theta = \pi + \alpha_{out} - \alpha_{in}\f$, both modulo \f$\pi\f$. Of these
+/// representatives, the positive one closest to `surface_angle_sum` is returned.
+inline double boundary_interior_angle(double alpha_in, double alpha_out, double surface_angle_sum)
+{
+  const double pi = internal::pi;
+  const double d = alpha_out - alpha_in;
+  const double r = d - pi * std::floor(d / pi); // in [0, pi)
+  double theta = r + pi * std::round((surface_angle_sum - r) / pi);
+  if(theta <= 0) theta += pi * std::ceil((1e-300 - theta) / pi);
+  return theta;
+}
+
+namespace internal {
+
+/// The angle at target(h) in face(h), from the vertex points.
+template <class TriangleMesh, class VertexPointMap>
+double corner_angle(typename boost::graph_traits<TriangleMesh>::halfedge_descriptor h, const TriangleMesh& tm,
+                    VertexPointMap vpm)
+{
+  const auto& o = get(vpm, target(h, tm));
+  const auto& a = get(vpm, source(h, tm));
+  const auto& b = get(vpm, target(next(h, tm), tm));
+  const double ax = CGAL::to_double(a.x()) - CGAL::to_double(o.x()), ay = CGAL::to_double(a.y()) - CGAL::to_double(o.y()),
+               az = CGAL::to_double(a.z()) - CGAL::to_double(o.z());
+  const double bx = CGAL::to_double(b.x()) - CGAL::to_double(o.x()), by = CGAL::to_double(b.y()) - CGAL::to_double(o.y()),
+               bz = CGAL::to_double(b.z()) - CGAL::to_double(o.z());
+  const double cx = ay * bz - az * by, cy = az * bx - ax * bz, cz = ax * by - ay * bx;
+  return std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz), ax * bx + ay * by + az * bz);
+}
+
+template <class TriangleMesh, class VertexPointMap>
+double surface_angle_sum(typename boost::graph_traits<TriangleMesh>::vertex_descriptor v, const TriangleMesh& tm,
+                         VertexPointMap vpm)
+{
+  double sum = 0;
+  for(auto h : CGAL::halfedges_around_target(halfedge(v, tm), tm))
+    if(!is_border(h, tm)) sum += corner_angle(h, tm, vpm);
+  return sum;
+}
+
+} // namespace internal
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
+/// Computes the interior angle \f$\theta_j\f$ of every boundary vertex that makes every
+/// boundary edge meet the \f$v\f$ axis of the layout at its line angle \f$\alpha\f$ (paper
+/// Sec. 4.2): `boundary_interior_angle()` of the two boundary edges at the vertex, with the
+/// representative closest to the surface angle sum. A layout with these boundary angles and
+/// one boundary edge placed at its \f$\alpha\f$ has every boundary edge at its \f$\alpha\f$.
+///
+/// \tparam TriangleMesh a model of `FaceListGraph` and `HalfedgeListGraph`, oriented
+/// \tparam EdgeAngleMap a readable property map from edges to `double`: \f$\alpha\f$ (eq. 1)
+/// \tparam VertexAngleMap a writable property map from vertices to `double`; only boundary
+///         vertices are written
+/// \tparam NamedParameters optional `vertex_point_map`
+///
+/// \returns the statistics of the angles and the cone curvature that Gauss-Bonnet requires.
+template <class TriangleMesh, class EdgeAngleMap, class VertexAngleMap,
+          class NamedParameters = parameters::Default_named_parameters>
+Boundary_angles_summary compute_boundary_angles(const TriangleMesh& tm, EdgeAngleMap alpha, VertexAngleMap theta,
+                                                const NamedParameters& np = parameters::default_values())
+{
+  using parameters::choose_parameter;
+  using parameters::get_parameter;
+  const auto vpm = choose_parameter(get_parameter(np, internal_np::vertex_point), get_const_property_map(vertex_point, tm));
+  const double pi = internal::pi;
+
+  Boundary_angles_summary s;
+  s.min_angle = std::numeric_limits<double>::infinity();
+  s.max_angle = -s.min_angle;
+  double sum = 0;
+  for(auto h : halfedges(tm))
+  {
+    if(!is_border(h, tm)) continue;
+    // The border halfedge h runs against the surface-on-the-left walk; the boundary edge
+    // that arrives at v = source(h) in that walk is edge(h), the one leaving it is edge(prev(h)).
+    const auto v = source(h, tm);
+    const double a_in = get(alpha, edge(h, tm)), a_out = get(alpha, edge(prev(h, tm), tm));
+    const double surface = internal::surface_angle_sum(v, tm, vpm);
+    const double t = boundary_interior_angle(a_in, a_out, surface);
+    put(theta, v, t);
+    ++s.boundary_vertices;
+    s.min_angle = std::min(s.min_angle, t);
+    s.max_angle = std::max(s.max_angle, t);
+    sum += t;
+    s.max_deviation_from_surface = std::max(s.max_deviation_from_surface, std::abs(t - surface));
+    s.boundary_curvature += pi - t;
+  }
+  s.mean_angle = s.boundary_vertices ? sum / double(s.boundary_vertices) : 0;
+  s.boundary_curvature_over_pi = int(std::lround(s.boundary_curvature / pi));
+  s.euler_characteristic = int((long long)num_vertices(tm) - (long long)num_edges(tm) + (long long)num_faces(tm));
+  s.required_cone_curvature_over_pi = 2 * s.euler_characteristic - s.boundary_curvature_over_pi;
+  return s;
+}
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
+/// The discrete Gauss-Bonnet relation of the layout metric (paper eq. 5),
+/// \f$\sum_{interior}(2\pi - \Theta_i) + \sum_{boundary}(\pi - \theta_j) = 2\pi\chi\f$,
+/// with the cones as the only interior curvature.
+struct Gauss_bonnet_balance
+{
+  int cone_curvature_over_pi = 0;     ///< the total curvature of the cones, over pi
+  int required_cone_curvature_over_pi = 0;
+  /// left side minus right side, radians; round-off when the cones fit
+  double residual = 0;
+};
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
+/// Checks the cones against the boundary angles.
+///
+/// \throws Gauss_bonnet_error when the total curvature of the cones differs from the one
+///         the boundary requires; the message gives both and the difference.
+template <class VertexDescriptor>
+Gauss_bonnet_balance check_gauss_bonnet(const Boundary_angles_summary& boundary,
+                                        const std::vector<Cone<VertexDescriptor>>& cones)
+{
+  const double pi = internal::pi;
+  Gauss_bonnet_balance b;
+  b.cone_curvature_over_pi = total_curvature_over_pi(cones);
+  b.required_cone_curvature_over_pi = boundary.required_cone_curvature_over_pi;
+  b.residual = b.cone_curvature_over_pi * pi + boundary.boundary_curvature - 2 * pi * boundary.euler_characteristic;
+  if(b.cone_curvature_over_pi != b.required_cone_curvature_over_pi)
+  {
+    std::ostringstream s;
+    s << "Gauss-Bonnet fails: the boundary angles turn by " << boundary.boundary_curvature_over_pi
+      << " pi, so the cones must add up to a curvature of " << b.required_cone_curvature_over_pi << " pi, but the "
+      << cones.size() << " cone" << (cones.size() == 1 ? "" : "s") << " given add up to " << b.cone_curvature_over_pi
+      << " pi (residual " << b.residual / pi << " pi)";
+    throw Gauss_bonnet_error(s.str());
+  }
+  return b;
+}
+
+} // namespace Quasiisothermic_layout
+} // namespace CGAL
+
+#endif // CGAL_QUASIISOTHERMIC_LAYOUT_BOUNDARY_ANGLES_H

@@ -1,0 +1,258 @@
+// Copyright (c) 2026 The Quasiisothermic_layout authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// The layout stage of qiso: boundary angles from the curvature line angles "e:alpha", the
+// cones (--cones none|auto|FILE), the discrete conformal map, the cut graph and the layout
+// in grid units (--spacing H | --quads N). It hands "h:uv", "v:log_scale" and "e:seam" to
+// the next stages, writes cones.txt and layout.obj, and the report sections "boundary",
+// "cones", "conformal", "layout" and "modulus".
+
+#ifndef QISO_STAGE_LAYOUT_H
+#define QISO_STAGE_LAYOUT_H
+
+#include "figures.h"
+#include "pipeline.h"
+#include "stage_cones.h"
+
+#include <CGAL/Quasiisothermic_layout/Quasiisothermic_parameterization.h>
+#include <CGAL/Quasiisothermic_layout/modulus.h>
+
+#include <cctype>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace qiso {
+
+using Layout_cone = CGAL::Quasiisothermic_layout::Cone<Mesh::Vertex_index>;
+
+namespace internal {
+
+inline bool is_integer_token(const std::string& t, bool allow_sign)
+{
+  std::size_t i = (allow_sign && !t.empty() && (t[0] == '-' || t[0] == '+')) ? 1 : 0;
+  if(i == t.size() || t.size() > 12) return false;
+  for(std::size_t k = i; k < t.size(); ++k)
+    if(!std::isdigit((unsigned char)t[k])) return false;
+  return true;
+}
+
+} // namespace internal
+
+/// Reads a cone file: one `vertex_index curvature_over_pi` per line, the index counted in
+/// the input file's vertex order (blank lines and lines starting with '#' are skipped).
+/// Refuses, naming the line: malformed lines, non-integer curvatures, vertices out of range
+/// or on the boundary, a vertex given twice, curvature 0 (no cone) or above 1 (a cone angle
+/// must stay positive).
+inline std::vector<Layout_cone> read_cone_file(const std::string& path, const Input_mesh& input)
+{
+  const Mesh& mesh = input.mesh;
+  std::ifstream in(path);
+  if(!in) throw std::runtime_error("cannot read cone file '" + path + "'");
+  std::vector<Layout_cone> cones;
+  std::map<std::size_t, std::size_t> line_of_vertex;
+  std::string line;
+  std::size_t number = 0;
+  while(std::getline(in, line))
+  {
+    ++number;
+    const std::string where = "cone file '" + path + "' line " + std::to_string(number) + ": ";
+    std::istringstream ss(line);
+    std::vector<std::string> tokens;
+    for(std::string t; ss >> t;) tokens.push_back(t);
+    if(tokens.empty() || tokens[0][0] == '#') continue;
+    if(tokens.size() != 2)
+      throw std::runtime_error(where + "expected 'vertex_index curvature_over_pi', got '" + line + "'");
+    if(!internal::is_integer_token(tokens[0], false))
+      throw std::runtime_error(where + "the vertex index must be a non-negative integer, got '" + tokens[0] + "'");
+    if(!internal::is_integer_token(tokens[1], true))
+      throw std::runtime_error(where + "the curvature must be an integer multiple of pi (1 or -1 for the cones of "
+                               "a curvature line field), got '" + tokens[1] + "'");
+    const std::size_t file_vertex = std::stoull(tokens[0]);
+    const int curvature = std::stoi(tokens[1]);
+    if(file_vertex >= input.file_vertices)
+      throw std::runtime_error(where + "vertex " + tokens[0] + " is out of range (the mesh has " +
+                               std::to_string(input.file_vertices) + " vertices)");
+    const Mesh::Vertex_index v = input.vertex_of_file_vertex(file_vertex);
+    const std::size_t vertex = std::size_t(v);
+    if(mesh.is_border(v, false))
+      throw std::runtime_error(where + "vertex " + tokens[0] + " is on the boundary; cones must be interior vertices");
+    if(line_of_vertex.count(vertex))
+      throw std::runtime_error(where + "vertex " + tokens[0] + " is already a cone (line " +
+                               std::to_string(line_of_vertex[vertex]) + ")");
+    if(curvature == 0) throw std::runtime_error(where + "curvature 0 is no cone");
+    if(curvature > 1)
+      throw std::runtime_error(where + "curvature " + tokens[1] + " pi would make the cone angle " +
+                               std::to_string(2 - curvature) + " pi; it must stay positive (curvature at most 1)");
+    line_of_vertex[vertex] = number;
+    cones.push_back({v, curvature});
+  }
+  return cones;
+}
+
+/// Writes the layout as OBJ: the vertices in mesh order, one `vt` per face corner, faces
+/// `f v/vt v/vt v/vt` in mesh order; the texture coordinates in grid units.
+template <class UVMap>
+void write_layout_obj(std::ostream& os, const Mesh& mesh, UVMap uv)
+{
+  os << "# qiso layout: per-corner texture coordinates in grid units (grid lines at integers)\n";
+  os << std::setprecision(17);
+  for(auto v : mesh.vertices())
+  {
+    const auto& p = mesh.point(v);
+    os << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+  }
+  for(auto f : mesh.faces())
+    for(auto h : CGAL::halfedges_around_face(mesh.halfedge(f), mesh))
+      os << "vt " << uv[h].x() << ' ' << uv[h].y() << '\n';
+  std::size_t corner = 1;
+  for(auto f : mesh.faces())
+  {
+    os << 'f';
+    for(auto h : CGAL::halfedges_around_face(mesh.halfedge(f), mesh))
+      os << ' ' << (std::size_t(mesh.target(h)) + 1) << '/' << corner++;
+    os << '\n';
+  }
+}
+
+inline void run_layout_stage(Pipeline& p, Output_files& out)
+{
+  namespace QL = CGAL::Quasiisothermic_layout;
+  Mesh& mesh = p.input.mesh;
+
+  const auto [alpha, have_alpha] = mesh.property_map<Mesh::Edge_index, double>("e:alpha");
+  if(!have_alpha)
+    throw std::runtime_error("the layout stage needs the curvature line angles 'e:alpha' of the curvature stage");
+
+  // The cones: from a file (checked before any work), none, or those of the curvature line field.
+  std::vector<Layout_cone> cones;
+  Json cone_report = Json::object();
+  const std::string& choice = p.options.cones;
+  if(choice == "none")
+    cone_report["source"] = "none";
+  else if(choice == "auto")
+  {
+    Detected_cones detected = detect_cones_for_pipeline(p);
+    cones = std::move(detected.cones);
+    cone_report["source"] = "auto";
+    cone_report["detection"] = std::move(detected.report);
+  }
+  else
+  {
+    cones = read_cone_file(choice, p.input);
+    cone_report["source"] = choice;
+  }
+
+  QL::Parameterization_options options;
+  options.spacing_in_mean_edge_lengths = p.options.spacing;
+  options.cells = p.options.quads > 0 ? std::size_t(p.options.quads) : 0;
+
+  // Results go into local maps first: nothing is handed on if the stage fails.
+  Mesh::Property_map<Mesh::Halfedge_index, Kernel::Point_2> uv;
+  Mesh::Property_map<Mesh::Vertex_index, double> log_scale;
+  Mesh::Property_map<Mesh::Edge_index, bool> seam;
+  bool created;
+  std::tie(uv, created) = mesh.add_property_map<Mesh::Halfedge_index, Kernel::Point_2>("h:uv", Kernel::Point_2(0, 0));
+  std::tie(log_scale, created) = mesh.add_property_map<Mesh::Vertex_index, double>("v:log_scale", 0.0);
+  std::tie(seam, created) = mesh.add_property_map<Mesh::Edge_index, bool>("e:seam", false);
+
+  QL::Quasiisothermic_parameterization<Mesh> parameterization(options);
+  QL::Parameterization_report r;
+  try
+  {
+    r = parameterization.parameterize(mesh, alpha, cones, uv, log_scale, seam);
+  }
+  catch(...)
+  {
+    mesh.remove_property_map(uv);
+    mesh.remove_property_map(log_scale);
+    mesh.remove_property_map(seam);
+    throw;
+  }
+  p.cones = cones;
+  // With cones the layout has cuts; the seamless correction makes the grid continue across them.
+  if(r.seam_edges > 0)
+  {
+    try
+    {
+      p.report["seamless"] = make_layout_seamless(p);
+    }
+    catch(...)
+    {
+      mesh.remove_property_map(uv);
+      mesh.remove_property_map(log_scale);
+      mesh.remove_property_map(seam);
+      throw;
+    }
+  }
+  const QL::Modulus_statistics modulus = QL::compute_modulus(mesh, alpha, uv);
+
+  Json& b = p.report["boundary"];
+  b["vertices"] = r.boundary.boundary_vertices;
+  b["theta_min"] = r.boundary.min_angle;
+  b["theta_max"] = r.boundary.max_angle;
+  b["theta_mean"] = r.boundary.mean_angle;
+  b["max_deviation_from_surface_angle"] = r.boundary.max_deviation_from_surface;
+  b["boundary_curvature_over_pi"] = r.boundary.boundary_curvature_over_pi;
+  b["euler_characteristic"] = r.boundary.euler_characteristic;
+  b["required_cone_curvature_over_pi"] = r.boundary.required_cone_curvature_over_pi;
+  b["gauss_bonnet_residual"] = r.gauss_bonnet.residual;
+
+  cone_report["count"] = cones.size();
+  cone_report["total_curvature_over_pi"] = r.gauss_bonnet.cone_curvature_over_pi;
+  Json list = Json::array();
+  for(const Layout_cone& c : cones)
+  {
+    Json item = Json::array();
+    item.push_back(p.input.file_vertex_of_mesh_vertex.at(std::size_t(c.vertex)));
+    item.push_back(c.curvature_over_pi);
+    list.push_back(item);
+  }
+  cone_report["cones"] = list;
+  p.report["cones"] = cone_report;
+
+  Json& c = p.report["conformal"];
+  c["solver"] = r.conformal.solver;
+  c["iterations"] = r.conformal.iterations;
+  c["max_angle_error"] = r.conformal.max_angle_error;
+  c["initial_max_angle_error"] = r.conformal.initial_max_angle_error;
+  c["factorizations"] = r.conformal.factorizations;
+  c["symbolic_analyses"] = r.conformal.symbolic_analyses;
+  c["line_search_halvings"] = r.conformal.line_search_halvings;
+  c["degenerate_triangles"] = r.conformal.degenerate_triangles;
+  c["seconds"] = r.conformal.seconds;
+
+  Json& l = p.report["layout"];
+  l["grid_spacing"] = r.grid_spacing;
+  l["grid_spacing_in_mean_edge_lengths"] = r.grid_spacing / r.mean_edge_length;
+  l["cells"] = r.parameter_area;
+  l["layout_scale"] = r.layout_scale;
+  l["seam_edges"] = r.seam_edges;
+  l["flipped_triangles"] = r.flipped_triangles;
+  l["max_boundary_alignment_error"] = r.max_boundary_alignment_error;
+
+  Json& m = p.report["modulus"];
+  m["mean"] = modulus.mean;
+  m["max"] = modulus.max;
+  m["std"] = modulus.standard_deviation;
+  m["boundary_max"] = modulus.boundary_max;
+  m["edges"] = modulus.edges;
+  m["boundary_edges"] = modulus.boundary_edges;
+  m["against"] = "estimated curvature directions (e:alpha)";
+
+  out.write("cones.txt", [&](std::ostream& os) {
+    for(const Layout_cone& k : cones)
+      os << p.input.file_vertex_of_mesh_vertex.at(std::size_t(k.vertex)) << ' ' << k.curvature_over_pi << '\n';
+  });
+  out.write("layout.obj", [&](std::ostream& os) { write_layout_obj(os, mesh, uv); });
+  write_layout_figures(p, out);
+}
+
+} // namespace qiso
+
+#endif // QISO_STAGE_LAYOUT_H

@@ -1,0 +1,1156 @@
+// Copyright (c) 2026 The Quasiisothermic_layout authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// The quasiisothermic parameterization against exact ground truth: the Lobachevsky
+// function against quadrature and closed forms; the conformal energy's gradient and
+// Hessian against finite differences, its convexity; the solver on flat meshes (its own
+// angles must give u = const); the boundary angle formula; the layout on the isothermic
+// reference surfaces against their exact isothermic coordinates (fed the exact principal
+// directions), under refinement, rigid motion, scaling and re-indexing; cones and
+// Gauss-Bonnet on the quadrics; the cut graph; the projective interpolation weights; and
+// the qiso layout stage end to end.
+
+#include "reference_surfaces.h"
+
+#include "../../src/qiso/stage_layout.h"
+
+#include <CGAL/Quasiisothermic_layout/Discrete_conformal_map_solver.h>
+#include <CGAL/Quasiisothermic_layout/Quasiisothermic_parameterization.h>
+#include <CGAL/Quasiisothermic_layout/boundary_angles.h>
+#include <CGAL/Quasiisothermic_layout/curvature_line_angles.h>
+#include <CGAL/Quasiisothermic_layout/cut_graph.h>
+#include <CGAL/Quasiisothermic_layout/internal/conformal_energy.h>
+#include <CGAL/Quasiisothermic_layout/internal/corner_table.h>
+#include <CGAL/Quasiisothermic_layout/internal/lobachevsky.h>
+#include <CGAL/Quasiisothermic_layout/modulus.h>
+
+#include <CGAL/Eigen_solver_traits.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/boost/graph/generators.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <complex>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <sys/wait.h>
+
+namespace QL = CGAL::Quasiisothermic_layout;
+namespace fs = std::filesystem;
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Mesh = CGAL::Surface_mesh<Kernel::Point_3>;
+using vertex_descriptor = Mesh::Vertex_index;
+using Cone = QL::Cone<vertex_descriptor>;
+using Reference_surfaces::Reference_mesh;
+using Reference_surfaces::Vec2;
+using Reference_surfaces::Vec3;
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+// ---------------------------------------------------------------------------------------
+// Fixtures: reference meshes (cached, they take a second each), their Surface_mesh with
+// the exact directions' angles, and the parameterization.
+
+const Reference_mesh& reference(const std::string& name, int vertices)
+{
+  static std::map<std::pair<std::string, int>, std::unique_ptr<Reference_mesh>> cache;
+  auto& slot = cache[{name, vertices}];
+  if(!slot) slot = std::make_unique<Reference_mesh>(Reference_surfaces::make_reference_mesh(name, vertices));
+  return *slot;
+}
+
+struct Laid_out
+{
+  Mesh mesh;
+  Mesh::Property_map<Mesh::Edge_index, double> alpha;
+  Mesh::Property_map<Mesh::Halfedge_index, Kernel::Point_2> uv;
+  Mesh::Property_map<Mesh::Vertex_index, double> log_scale;
+  Mesh::Property_map<Mesh::Edge_index, bool> seam;
+  QL::Parameterization_report report;
+  QL::Modulus_statistics modulus;
+};
+
+// Builds the mesh with exact alpha; `transform` maps points and directions (rigid motion
+// and scaling tests).
+std::unique_ptr<Laid_out> prepare(const Reference_mesh& ref, double scale = 1,
+                                  const Eigen::Matrix3d& rotation = Eigen::Matrix3d::Identity(),
+                                  const Vec3& translation = Vec3::Zero())
+{
+  auto r = std::make_unique<Laid_out>();
+  Reference_mesh moved = ref;
+  for(Vec3& p : moved.points) p = scale * (rotation * p) + translation;
+  Reference_surfaces::copy_to_polygon_mesh(moved, r->mesh);
+  auto dmax = r->mesh.add_property_map<vertex_descriptor, Kernel::Vector_3>("v:dmax").first;
+  for(auto v : r->mesh.vertices())
+  {
+    const Vec3 d = rotation * ref.frames[v].dmax;
+    dmax[v] = Kernel::Vector_3(d.x(), d.y(), d.z());
+  }
+  r->alpha = r->mesh.add_property_map<Mesh::Edge_index, double>("e:alpha").first;
+  QL::compute_curvature_line_angles(r->mesh, dmax, r->alpha);
+  r->uv = r->mesh.add_property_map<Mesh::Halfedge_index, Kernel::Point_2>("h:uv").first;
+  r->log_scale = r->mesh.add_property_map<vertex_descriptor, double>("v:log_scale").first;
+  r->seam = r->mesh.add_property_map<Mesh::Edge_index, bool>("e:seam").first;
+  return r;
+}
+
+void parameterize(Laid_out& r, const std::vector<Cone>& cones, QL::Parameterization_options options = {})
+{
+  QL::Quasiisothermic_parameterization<Mesh> p(options);
+  r.report = p.parameterize(r.mesh, r.alpha, cones, r.uv, r.log_scale, r.seam);
+  r.modulus = QL::compute_modulus(r.mesh, r.alpha, r.uv);
+}
+
+std::unique_ptr<Laid_out> lay_out(const Reference_mesh& ref)
+{
+  auto r = prepare(ref);
+  parameterize(*r, {});
+  return r;
+}
+
+// The vertex nearest to each exact umbilic, as a cone with the umbilic's sign.
+std::vector<Cone> cones_at_umbilics(const Reference_mesh& ref, const Mesh& mesh)
+{
+  std::vector<Cone> cones;
+  for(const auto& u : ref.umbilics)
+  {
+    double best = std::numeric_limits<double>::infinity();
+    vertex_descriptor nearest;
+    for(auto v : mesh.vertices())
+    {
+      const double d = (ref.points[v] - u.position).norm();
+      if(d < best)
+      {
+        best = d;
+        nearest = v;
+      }
+    }
+    cones.push_back({nearest, u.twice_index});
+  }
+  return cones;
+}
+
+// A corner of v in some face: the uv of v when there are no seams.
+Kernel::Point_2 vertex_uv(const Laid_out& r, vertex_descriptor v)
+{
+  for(auto h : CGAL::halfedges_around_target(r.mesh.halfedge(v), r.mesh))
+    if(!r.mesh.is_border(h)) return r.uv[h];
+  return Kernel::Point_2(0, 0);
+}
+
+// Relative RMS error of the least-squares fit w ~ a z + b (a similarity, orientation
+// preserving), relative to the RMS spread of w.
+double similarity_fit_error(const std::vector<std::complex<double>>& z, const std::vector<std::complex<double>>& w)
+{
+  std::complex<double> mz = 0, mw = 0;
+  for(std::size_t i = 0; i < z.size(); ++i)
+  {
+    mz += z[i];
+    mw += w[i];
+  }
+  mz /= double(z.size());
+  mw /= double(z.size());
+  std::complex<double> num = 0;
+  double den = 0, spread = 0, residual = 0;
+  for(std::size_t i = 0; i < z.size(); ++i)
+  {
+    num += std::conj(z[i] - mz) * (w[i] - mw);
+    den += std::norm(z[i] - mz);
+    spread += std::norm(w[i] - mw);
+  }
+  const std::complex<double> a = num / den;
+  for(std::size_t i = 0; i < z.size(); ++i) residual += std::norm(w[i] - mw - a * (z[i] - mz));
+  return std::sqrt(residual / spread);
+}
+
+double fit_to_exact_coordinates(const Reference_mesh& ref, const Laid_out& r)
+{
+  std::vector<std::complex<double>> z, w;
+  for(auto v : r.mesh.vertices())
+  {
+    z.emplace_back(ref.parameters[v].x(), ref.parameters[v].y());
+    const auto p = vertex_uv(r, v);
+    w.emplace_back(p.x(), p.y());
+  }
+  return similarity_fit_error(z, w);
+}
+
+// The energy over the mesh's corner table.
+struct Energy_fixture
+{
+  Mesh mesh;
+  std::unique_ptr<QL::internal::Corner_table<Mesh>> table;
+  std::unique_ptr<QL::internal::Conformal_energy> energy;
+
+  explicit Energy_fixture(const Reference_mesh& ref)
+  {
+    Reference_surfaces::copy_to_polygon_mesh(ref, mesh);
+    table = std::make_unique<QL::internal::Corner_table<Mesh>>(mesh);
+    std::vector<double> log_length(table->number_of_edges());
+    for(std::size_t e = 0; e < log_length.size(); ++e)
+      log_length[e] = std::log((ref.points[table->edge_vertices[e][0]] - ref.points[table->edge_vertices[e][1]]).norm());
+    // Targets: the surface angle sums, which satisfy Gauss-Bonnet exactly.
+    std::vector<double> target(table->number_of_vertices());
+    for(auto v : mesh.vertices()) target[v] = QL::internal::surface_angle_sum(v, mesh, get(CGAL::vertex_point, mesh));
+    energy = std::make_unique<QL::internal::Conformal_energy>(table->corner_vertex, table->opposite_edge,
+                                                              std::move(log_length), std::move(target));
+  }
+  std::size_t n() const { return table->number_of_vertices(); }
+};
+
+// Hessian entry (i, j) from the cotangent weights: sum of w at i on the diagonal, -w_ij off it.
+double hessian_entry(const QL::internal::Corner_table<Mesh>& t, const QL::internal::Conformal_evaluation& e, int i, int j)
+{
+  double h = 0;
+  for(std::size_t k = 0; k < t.number_of_edges(); ++k)
+  {
+    const int a = t.edge_vertices[k][0], b = t.edge_vertices[k][1];
+    if(i == j && (a == i || b == i)) h += e.edge_weight[k];
+    if(i != j && ((a == i && b == j) || (a == j && b == i))) h -= e.edge_weight[k];
+  }
+  return h;
+}
+
+std::vector<double> random_vector(std::size_t n, double amplitude, unsigned seed)
+{
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> uni(-amplitude, amplitude);
+  std::vector<double> v(n);
+  for(double& x : v) x = uni(rng);
+  return v;
+}
+
+fs::path fresh_directory(const std::string& name)
+{
+  const fs::path d = fs::temp_directory_path() / ("qiso_test_conformal_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+} // namespace
+
+// ---------------------------------------------------------------------------------------
+// Milnor's Lobachevsky function.
+
+TEST(Lobachevsky, ClosedFormValues)
+{
+  // L(pi/4) = G/2 (Catalan's constant), L(pi/6) = Cl2(pi/3)/2, L(pi/2) = L(0) = 0.
+  const double catalan = 0.915965594177219015054603514932384110774;
+  const double clausen_pi_3 = 1.014941606409653625021202554274520285941689;
+  EXPECT_NEAR(QL::internal::lobachevsky(pi / 4), catalan / 2, 2e-16);
+  EXPECT_NEAR(QL::internal::lobachevsky(pi / 6), clausen_pi_3 / 2, 2e-16);
+  EXPECT_NEAR(QL::internal::lobachevsky(pi / 3), clausen_pi_3 / 3, 2e-16); // L(pi/3) = (2/3) L(pi/6)
+  EXPECT_NEAR(QL::internal::lobachevsky(pi / 2), 0, 1e-16);
+  EXPECT_EQ(QL::internal::lobachevsky(0), 0);
+  EXPECT_NEAR(QL::internal::zeta_even(2), pi * pi / 6, 1e-15);
+  EXPECT_NEAR(QL::internal::zeta_even(4), std::pow(pi, 4) / 90, 1e-15);
+}
+
+TEST(Lobachevsky, MatchesQuadratureParityPeriodAndDerivative)
+{
+  // -int_0^x log(2 sin t) dt = x - x log(2x) - int_0^x log(sin t / t) dt; the last
+  // integrand is smooth on [0, pi/2]: composite Simpson with 20000 intervals.
+  auto quadrature = [](double x) {
+    auto f = [](double t) { return t == 0 ? 0.0 : std::log(std::sin(t) / t); };
+    const int n = 20000;
+    const double h = x / n;
+    double s = f(0) + f(x);
+    for(int i = 1; i < n; ++i) s += (i % 2 ? 4 : 2) * f(i * h);
+    return x - x * std::log(2 * x) - s * h / 3;
+  };
+  double worst = 0;
+  for(double x = 0.01; x <= pi / 2 + 1e-12; x += 0.0731)
+  {
+    const double L = QL::internal::lobachevsky(x);
+    worst = std::max(worst, std::abs(L - quadrature(x)));
+    EXPECT_NEAR(QL::internal::lobachevsky(-x), -L, 1e-16);
+    EXPECT_NEAR(QL::internal::lobachevsky(x + pi), L, 1e-15);
+    EXPECT_NEAR(QL::internal::lobachevsky(x - 3 * pi), L, 1e-14);
+    EXPECT_NEAR(QL::internal::lobachevsky(pi - x), -L, 1e-15);
+    // Duplication formula L(2x) = 2 L(x) + 2 L(x + pi/2).
+    EXPECT_NEAR(QL::internal::lobachevsky(2 * x),
+                2 * QL::internal::lobachevsky(x) + 2 * QL::internal::lobachevsky(x + pi / 2), 2e-15);
+    const double h = 1e-5 * x;
+    const double derivative = (QL::internal::lobachevsky(x + h) - QL::internal::lobachevsky(x - h)) / (2 * h);
+    EXPECT_NEAR(derivative, -std::log(2 * std::sin(x)), 1e-8);
+  }
+  EXPECT_LT(worst, 2e-15);
+}
+
+// ---------------------------------------------------------------------------------------
+// The conformal energy.
+
+TEST(ConformalEnergy, TriangleAnglesFromLengths)
+{
+  std::array<double, 3> angle, cot;
+  EXPECT_TRUE(QL::internal::triangle_angles_from_lengths({1, 1, 1}, angle, cot));
+  for(int k = 0; k < 3; ++k)
+  {
+    EXPECT_NEAR(angle[k], pi / 3, 1e-15);
+    EXPECT_NEAR(cot[k], 1 / std::sqrt(3.0), 1e-15);
+  }
+  EXPECT_TRUE(QL::internal::triangle_angles_from_lengths({5, 3, 4}, angle, cot));
+  EXPECT_NEAR(angle[0], pi / 2, 1e-15);
+  EXPECT_NEAR(angle[1], std::asin(0.6), 1e-15);
+  EXPECT_NEAR(cot[0], 0, 1e-15);
+  EXPECT_NEAR(angle[0] + angle[1] + angle[2], pi, 1e-15);
+  // A needle keeps accurate angles.
+  EXPECT_TRUE(QL::internal::triangle_angles_from_lengths({1e-7, 1, 1}, angle, cot));
+  EXPECT_NEAR(angle[0], 2 * std::asin(0.5e-7), 1e-22);
+  EXPECT_NEAR(angle[1], (pi - 2 * std::asin(0.5e-7)) / 2, 1e-15);
+  // Violated triangle inequality: (pi, 0, 0) with zero weights.
+  EXPECT_FALSE(QL::internal::triangle_angles_from_lengths({1, 3, 1}, angle, cot));
+  EXPECT_EQ(angle[1], pi);
+  EXPECT_EQ(angle[0] + angle[2], 0);
+  EXPECT_EQ(cot[0] + cot[1] + cot[2], 0);
+}
+
+TEST(ConformalEnergy, GradientAndHessianMatchFiniteDifferences)
+{
+  Energy_fixture fx(reference("enneper", 300));
+  const std::size_t n = fx.n();
+  for(const double amplitude : {0.3, 1.5})
+  {
+    std::vector<double> u = random_vector(n, amplitude, 3);
+    QL::internal::Conformal_evaluation at;
+    fx.energy->evaluate(u, at, true);
+    if(amplitude > 1) EXPECT_GT(at.degenerate_triangles, 0u) << "the large step must leave the triangle inequality";
+    else EXPECT_EQ(at.degenerate_triangles, 0u);
+    const double h = 1e-5;
+    double worst_gradient = 0, worst_hessian = 0;
+    for(std::size_t i = 0; i < n; ++i)
+    {
+      std::vector<double> up = u, down = u;
+      up[i] += h;
+      down[i] -= h;
+      const double fd = (fx.energy->energy(up) - fx.energy->energy(down)) / (2 * h);
+      worst_gradient = std::max(worst_gradient, std::abs(fd - at.gradient[i]));
+      if(amplitude > 1) continue; // the Hessian jumps where a triangle degenerates
+      // Column i of the Hessian: the derivative of the gradient along u_i.
+      QL::internal::Conformal_evaluation gp, gm;
+      up[i] = u[i] + 1e-6;
+      down[i] = u[i] - 1e-6;
+      fx.energy->evaluate(up, gp, false);
+      fx.energy->evaluate(down, gm, false);
+      for(std::size_t j = 0; j < n; ++j)
+      {
+        const double fd_h = (gp.gradient[j] - gm.gradient[j]) / 2e-6;
+        const double exact = hessian_entry(*fx.table, at, int(j), int(i));
+        worst_hessian = std::max(worst_hessian, std::abs(fd_h - exact));
+      }
+    }
+    EXPECT_LT(worst_gradient, 1e-6) << "amplitude " << amplitude;
+    if(amplitude < 1) EXPECT_LT(worst_hessian, 1e-6);
+  }
+}
+
+TEST(ConformalEnergy, ConvexAlongRandomLinesAndGaugeInvariant)
+{
+  Energy_fixture fx(reference("catenoid", 400));
+  const std::size_t n = fx.n();
+  std::size_t degenerate_seen = 0;
+  for(unsigned line = 0; line < 12; ++line)
+  {
+    const std::vector<double> u0 = random_vector(n, 0.5, 100 + line), d = random_vector(n, 1.0, 200 + line);
+    const int steps = 81;
+    const double t0 = -2, dt = 4.0 / (steps - 1);
+    std::vector<double> e(steps);
+    QL::internal::Conformal_evaluation ev;
+    for(int k = 0; k < steps; ++k)
+    {
+      std::vector<double> u(n);
+      for(std::size_t i = 0; i < n; ++i) u[i] = u0[i] + (t0 + k * dt) * d[i];
+      fx.energy->evaluate(u, ev, false);
+      e[k] = ev.energy;
+      degenerate_seen += ev.degenerate_triangles;
+    }
+    for(int k = 1; k + 1 < steps; ++k)
+      EXPECT_GE(e[k - 1] - 2 * e[k] + e[k + 1], -1e-9 * (1 + std::abs(e[k]))) << "line " << line << " step " << k;
+  }
+  EXPECT_GT(degenerate_seen, 0u) << "the lines must cross the extended (degenerate) region";
+
+  // With Gauss-Bonnet-balanced targets, u -> u + c leaves the energy unchanged.
+  const std::vector<double> u = random_vector(n, 0.3, 9);
+  std::vector<double> shifted = u;
+  for(double& x : shifted) x += 0.7;
+  EXPECT_NEAR(fx.energy->energy(u), fx.energy->energy(shifted), 1e-9 * std::abs(fx.energy->energy(u)));
+}
+
+// ---------------------------------------------------------------------------------------
+// The solver.
+
+TEST(ConformalSolver, ReproducesAFlatMeshFromItsOwnAngles)
+{
+  // A planar irregular mesh (the (s,t) triangulation itself) with its own angle sums as
+  // targets: from a random start the solver must return u = const.
+  const Reference_mesh& ref = reference("enneper", 2000);
+  Reference_mesh flat = ref;
+  for(std::size_t i = 0; i < flat.points.size(); ++i) flat.points[i] = Vec3(ref.parameters[i].x(), ref.parameters[i].y(), 0);
+  Mesh mesh;
+  Reference_surfaces::copy_to_polygon_mesh(flat, mesh);
+  auto target = mesh.add_property_map<vertex_descriptor, double>("v:target").first;
+  auto u = mesh.add_property_map<vertex_descriptor, double>("v:u").first;
+  auto length = mesh.add_property_map<Mesh::Edge_index, double>("e:length").first;
+  for(auto v : mesh.vertices()) target[v] = QL::internal::surface_angle_sum(v, mesh, mesh.points());
+  for(auto e : mesh.edges()) length[e] = std::sqrt(CGAL::squared_distance(mesh.point(mesh.source(mesh.halfedge(e))),
+                                                                          mesh.point(mesh.target(mesh.halfedge(e)))));
+  const std::vector<double> start = random_vector(mesh.number_of_vertices(), 0.5, 11);
+  for(auto v : mesh.vertices()) u[v] = start[v];
+  QL::Discrete_conformal_map_solver<Mesh> solver;
+  const QL::Conformal_solve_report r = solver.solve(mesh, length, target, u);
+  EXPECT_LE(r.max_angle_error, 1e-10);
+  EXPECT_GT(r.initial_max_angle_error, 0.1);
+  double lo = 1e300, hi = -1e300;
+  for(auto v : mesh.vertices())
+  {
+    lo = std::min(lo, u[v]);
+    hi = std::max(hi, u[v]);
+  }
+  EXPECT_LT(hi - lo, 1e-9) << "u must be constant";
+  std::cout << "[flat mesh] " << r.iterations << " Newton steps from a random start, u spread " << hi - lo << '\n';
+
+  // The whole parameterization on the flat mesh with a constant line field: the layout is
+  // the mesh itself up to a similarity.
+  auto laid = prepare(flat);
+  auto dmax = laid->mesh.property_map<vertex_descriptor, Kernel::Vector_3>("v:dmax").first;
+  for(auto v : laid->mesh.vertices()) dmax[v] = Kernel::Vector_3(0.8, 0.6, 0);
+  QL::compute_curvature_line_angles(laid->mesh, dmax, laid->alpha);
+  parameterize(*laid, {});
+  std::vector<std::complex<double>> z, w;
+  for(auto v : laid->mesh.vertices())
+  {
+    z.emplace_back(flat.points[v].x(), flat.points[v].y());
+    const auto p = vertex_uv(*laid, v);
+    w.emplace_back(p.x(), p.y());
+  }
+  EXPECT_LT(similarity_fit_error(z, w), 1e-11);
+  EXPECT_LT(laid->modulus.max, 1e-10);
+  double ulo = 1e300, uhi = -1e300;
+  for(auto v : laid->mesh.vertices())
+  {
+    ulo = std::min(ulo, laid->log_scale[v]);
+    uhi = std::max(uhi, laid->log_scale[v]);
+  }
+  EXPECT_LT(uhi - ulo, 1e-9);
+}
+
+TEST(ConformalSolver, SolverTraitsModelsAgreeAndReuseTheAnalysis)
+{
+  const Reference_mesh& ref = reference("torus", 1500);
+  auto run = [&](auto solver, QL::Conformal_solve_report& report) {
+    auto r = prepare(ref);
+    QL::Quasiisothermic_parameterization<Mesh, decltype(solver)> p(QL::Parameterization_options(), solver);
+    r->report = p.parameterize(r->mesh, r->alpha, {}, r->uv, r->log_scale, r->seam);
+    report = r->report.conformal;
+    std::vector<double> u;
+    for(auto v : r->mesh.vertices()) u.push_back(r->log_scale[v]);
+    return u;
+  };
+  using Eigen_matrix = Eigen::SparseMatrix<double>;
+  QL::Conformal_solve_report a, b, c;
+  const auto ua = run(QL::Discrete_conformal_map_solver<Mesh, QL::Simplicial_ldlt_solver_traits>(), a);
+  const auto ub = run(QL::Discrete_conformal_map_solver<Mesh, CGAL::Eigen_solver_traits<Eigen::SimplicialLDLT<Eigen_matrix>>>(), b);
+  const auto uc = run(QL::Discrete_conformal_map_solver<Mesh>(), c);
+  EXPECT_EQ(a.symbolic_analyses, 1u);
+  EXPECT_EQ(a.factorizations, a.iterations);
+  EXPECT_EQ(b.symbolic_analyses, b.factorizations) << "CGAL's traits analyse in every factorization";
+  EXPECT_EQ(c.symbolic_analyses, 1u);
+  for(std::size_t i = 0; i < ua.size(); ++i)
+  {
+    EXPECT_NEAR(ua[i], ub[i], 1e-9);
+    EXPECT_NEAR(ua[i], uc[i], 1e-9);
+  }
+  std::cout << "[solvers] " << a.solver << ": " << a.seconds << " s; " << b.solver << ": " << b.seconds << " s; "
+            << c.solver << ": " << c.seconds << " s\n";
+}
+
+TEST(ConformalSolver, FailsWithAClearError)
+{
+  const Reference_mesh& ref = reference("enneper", 400);
+  Mesh mesh;
+  Reference_surfaces::copy_to_polygon_mesh(ref, mesh);
+  auto target = mesh.add_property_map<vertex_descriptor, double>("v:target").first;
+  auto u = mesh.add_property_map<vertex_descriptor, double>("v:u", 0.0).first;
+  auto length = mesh.add_property_map<Mesh::Edge_index, double>("e:length").first;
+  for(auto e : mesh.edges()) length[e] = std::sqrt(CGAL::squared_distance(mesh.point(mesh.source(mesh.halfedge(e))),
+                                                                          mesh.point(mesh.target(mesh.halfedge(e)))));
+  for(auto v : mesh.vertices()) target[v] = QL::internal::surface_angle_sum(v, mesh, mesh.points());
+  QL::Discrete_conformal_map_solver<Mesh> solver;
+
+  // Targets that violate Gauss-Bonnet.
+  target[vertex_descriptor(0)] += 0.1;
+  try
+  {
+    solver.solve(mesh, length, target, u);
+    ADD_FAILURE() << "no error";
+  }
+  catch(const QL::Conformal_map_error& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("Gauss-Bonnet"), std::string::npos) << e.what();
+  }
+  target[vertex_descriptor(0)] -= 0.1;
+
+  // Balanced but infeasible: an interior vertex of degree d cannot have an angle sum above
+  // d pi. The solver must give up with a message, not loop or return garbage.
+  vertex_descriptor inner;
+  for(auto v : mesh.vertices())
+    if(!mesh.is_border(v)) inner = v;
+  const double excess = (mesh.degree(inner) + 1.0) * pi - target[inner];
+  target[inner] += excess;
+  for(auto v : mesh.vertices())
+    if(v != inner) target[v] -= excess / double(mesh.number_of_vertices() - 1);
+  try
+  {
+    solver.solve(mesh, length, target, u);
+    ADD_FAILURE() << "no error";
+  }
+  catch(const QL::Conformal_map_error& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("Newton steps"), std::string::npos) << e.what();
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// Boundary angles and Gauss-Bonnet.
+
+TEST(BoundaryAngles, InteriorAngleFormula)
+{
+  // Walking counterclockwise along +u (alpha = pi/2) and turning left by 60 degrees
+  // (direction (1/2, sqrt(3)/2): tan alpha = du/dv, alpha = pi/6) leaves an interior
+  // angle of 120 degrees.
+  EXPECT_NEAR(QL::boundary_interior_angle(pi / 2, pi / 6, 2.0), 2 * pi / 3, 1e-15);
+  // Turning right by 60 degrees: 240 degrees.
+  EXPECT_NEAR(QL::boundary_interior_angle(pi / 2, -pi / 6, 4.0), 4 * pi / 3, 1e-15);
+  // The representative modulo pi closest to the surface angle: a right angle or 3/2 pi.
+  EXPECT_NEAR(QL::boundary_interior_angle(pi / 2, 0, 1.4), pi / 2, 1e-15);
+  EXPECT_NEAR(QL::boundary_interior_angle(pi / 2, 0, 4.4), 3 * pi / 2, 1e-15);
+  // Straight on: pi; and never zero, however small the surface angle.
+  EXPECT_NEAR(QL::boundary_interior_angle(0.3, 0.3, 3.0), pi, 1e-15);
+  EXPECT_NEAR(QL::boundary_interior_angle(0.3, 0.3, 0.2), pi, 1e-15);
+  EXPECT_NEAR(QL::boundary_interior_angle(0.3, 0.3, 6.0), 2 * pi, 1e-15);
+}
+
+TEST(BoundaryAngles, GaussBonnetBookkeepingAndErrors)
+{
+  // The paraboloid's curvature lines turn by 0 along its boundary: it needs +2 pi of cones.
+  const Reference_mesh& ref = reference("paraboloid", 3000);
+  auto r = prepare(ref);
+  auto theta = r->mesh.add_property_map<vertex_descriptor, double>("v:theta").first;
+  const QL::Boundary_angles_summary s = QL::compute_boundary_angles(r->mesh, r->alpha, theta);
+  EXPECT_EQ(s.euler_characteristic, 1);
+  EXPECT_EQ(s.boundary_curvature_over_pi, 0);
+  EXPECT_EQ(s.required_cone_curvature_over_pi, 2);
+  EXPECT_NEAR(s.boundary_curvature, 0, 1e-10);
+  EXPECT_LE(s.max_deviation_from_surface, pi / 2);
+  const std::vector<Cone> cones = cones_at_umbilics(ref, r->mesh);
+  ASSERT_EQ(cones.size(), 2u);
+  const QL::Gauss_bonnet_balance b = QL::check_gauss_bonnet(s, cones);
+  EXPECT_NEAR(b.residual, 0, 1e-10);
+  EXPECT_EQ(b.cone_curvature_over_pi, 2);
+  for(const std::vector<Cone>& wrong : {std::vector<Cone>{}, std::vector<Cone>{cones[0]},
+                                        std::vector<Cone>{{cones[0].vertex, -1}, {cones[1].vertex, -1}}})
+  {
+    try
+    {
+      QL::check_gauss_bonnet(s, wrong);
+      ADD_FAILURE() << "no error";
+    }
+    catch(const QL::Gauss_bonnet_error& e)
+    {
+      EXPECT_NE(std::string(e.what()).find("must add up to a curvature of 2 pi"), std::string::npos) << e.what();
+    }
+  }
+  // The parameterization refuses the missing cones before any work.
+  EXPECT_THROW(parameterize(*r, {}), QL::Gauss_bonnet_error);
+}
+
+// ---------------------------------------------------------------------------------------
+// The layout on the isothermic surfaces.
+
+TEST(Parameterization, IsothermicSurfacesGiveTheExactIsothermicCoordinates)
+{
+  for(const std::string& name : Reference_surfaces::isothermic_surface_names())
+  {
+    const Reference_mesh& ref = reference(name, 3000);
+    auto r = lay_out(ref);
+    const double fit = fit_to_exact_coordinates(ref, *r);
+    const auto& c = r->report.conformal;
+    std::printf("[%s] V=%zu modulus mean %.3g max %.3g std %.3g; fit %.3g; Newton %zu, angle error %.2g, "
+                "boundary alignment %.2g, flipped %zu\n",
+                name.c_str(), r->mesh.number_of_vertices(), r->modulus.mean, r->modulus.max,
+                r->modulus.standard_deviation, fit, c.iterations, c.max_angle_error,
+                r->report.max_boundary_alignment_error, r->report.flipped_triangles);
+    EXPECT_EQ(r->report.boundary.required_cone_curvature_over_pi, 0) << name;
+    EXPECT_LE(r->modulus.mean, 0.002) << name;
+    EXPECT_LE(r->modulus.max, 0.03) << name;
+    EXPECT_LE(fit, 5e-4) << name;
+    EXPECT_EQ(r->report.flipped_triangles, 0u) << name;
+    EXPECT_LE(c.iterations, 10u) << name;
+    EXPECT_LE(c.max_angle_error, 1e-10) << name;
+    EXPECT_EQ(c.symbolic_analyses, 1u) << name;
+    EXPECT_EQ(r->report.seam_edges, 0u) << name;
+    // Every boundary edge meets the v axis at its alpha, recomputed from the corners.
+    EXPECT_LE(r->report.max_boundary_alignment_error, 1e-9) << name;
+    EXPECT_LE(r->modulus.boundary_max, 1e-9) << name;
+    EXPECT_EQ(r->modulus.edges, r->mesh.number_of_edges());
+  }
+}
+
+TEST(Parameterization, ConvergesToTheIsothermicCoordinatesUnderRefinement)
+{
+  std::vector<double> fit, mean;
+  std::vector<std::size_t> sizes;
+  for(int n : {1000, 4000, 16000})
+  {
+    const Reference_mesh& ref = reference("enneper", n);
+    auto r = lay_out(ref);
+    fit.push_back(fit_to_exact_coordinates(ref, *r));
+    mean.push_back(r->modulus.mean);
+    sizes.push_back(r->mesh.number_of_vertices());
+    std::printf("[refinement] enneper V=%zu: fit %.3g, mean modulus %.3g, Newton %zu\n", sizes.back(), fit.back(),
+                mean.back(), r->report.conformal.iterations);
+  }
+  // Four times the vertices halve the edge length; a second-order method divides the error by 4.
+  for(std::size_t k = 1; k < fit.size(); ++k)
+  {
+    const double order = std::log(fit[k - 1] / fit[k]) / std::log(std::sqrt(double(sizes[k]) / sizes[k - 1]));
+    std::printf("[refinement] observed order of the fit error: %.2f\n", order);
+    EXPECT_GT(order, 1.5);
+    EXPECT_LT(mean[k], mean[k - 1]);
+  }
+}
+
+TEST(Parameterization, InvariantUnderRigidMotionScalingAndReindexing)
+{
+  const Reference_mesh& ref = reference("torus-polygon", 1500);
+  auto base = lay_out(ref);
+  const Eigen::Matrix3d rotation =
+    Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  const double scale = 37.5;
+  auto moved = prepare(ref, scale, rotation, Vec3(-4, 11, 2.5));
+  parameterize(*moved, {});
+  double worst_uv = 0, worst_u = 0, extent = 0;
+  for(auto h : base->mesh.halfedges())
+  {
+    if(base->mesh.is_border(h)) continue;
+    worst_uv = std::max(worst_uv, std::sqrt(CGAL::squared_distance(base->uv[h], moved->uv[h])));
+    extent = std::max(extent, std::abs(base->uv[h].x()) + std::abs(base->uv[h].y()));
+  }
+  for(auto v : base->mesh.vertices())
+    worst_u = std::max(worst_u, std::abs(base->log_scale[v] - std::log(scale) - moved->log_scale[v]));
+  EXPECT_LT(worst_uv, 1e-9 * extent);
+  EXPECT_LT(worst_u, 1e-9);
+  EXPECT_NEAR(base->modulus.mean, moved->modulus.mean, 1e-12);
+
+  // Vertex and face re-indexing: the same layout up to a similarity (the first face differs).
+  Reference_mesh shuffled = ref;
+  std::vector<int> order(ref.points.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), std::mt19937(5));
+  std::vector<int> new_index(order.size());
+  for(std::size_t k = 0; k < order.size(); ++k)
+  {
+    shuffled.points[k] = ref.points[order[k]];
+    shuffled.parameters[k] = ref.parameters[order[k]];
+    shuffled.frames[k] = ref.frames[order[k]];
+    new_index[order[k]] = int(k);
+  }
+  for(auto& t : shuffled.triangles)
+    for(int& i : t) i = new_index[i];
+  std::shuffle(shuffled.triangles.begin(), shuffled.triangles.end(), std::mt19937(6));
+  auto re = lay_out(shuffled);
+  std::vector<std::complex<double>> z, w;
+  for(auto v : base->mesh.vertices())
+  {
+    const auto p = vertex_uv(*base, v);
+    const auto q = vertex_uv(*re, vertex_descriptor(Mesh::size_type(new_index[v])));
+    z.emplace_back(p.x(), p.y());
+    w.emplace_back(q.x(), q.y());
+  }
+  EXPECT_LT(similarity_fit_error(z, w), 1e-9);
+  EXPECT_NEAR(base->modulus.mean, re->modulus.mean, 1e-10);
+}
+
+// ---------------------------------------------------------------------------------------
+// Cones: the quadrics need two +pi cones, at their umbilics.
+
+TEST(Parameterization, ConesMakeUpTheBoundaryCurvature)
+{
+  for(const std::string name : {"paraboloid", "ellipsoid"})
+  {
+    const Reference_mesh& ref = reference(name, 3000);
+    auto r = prepare(ref);
+    const std::vector<Cone> cones = cones_at_umbilics(ref, r->mesh);
+    ASSERT_EQ(cones.size(), 2u);
+    EXPECT_EQ(cones[0].curvature_over_pi + cones[1].curvature_over_pi, 2);
+    EXPECT_THROW(parameterize(*r, {}), QL::Gauss_bonnet_error);
+    parameterize(*r, cones);
+    std::printf("[%s] two +pi cones: modulus mean %.3g max %.3g; Newton %zu, angle error %.2g; %zu seam edges; "
+                "flipped %zu\n",
+                name.c_str(), r->modulus.mean, r->modulus.max, r->report.conformal.iterations,
+                r->report.conformal.max_angle_error, r->report.seam_edges, r->report.flipped_triangles);
+    EXPECT_NEAR(r->report.gauss_bonnet.residual, 0, 1e-10);
+    EXPECT_EQ(r->report.flipped_triangles, 0u);
+    EXPECT_LE(r->report.conformal.max_angle_error, 1e-10);
+    EXPECT_LE(r->report.max_boundary_alignment_error, 1e-9);
+    EXPECT_LE(r->modulus.mean, 0.02);
+    EXPECT_GT(r->report.seam_edges, 0u);
+
+    // The cut graph: a forest whose every component reaches the boundary and holds a cone.
+    std::map<vertex_descriptor, vertex_descriptor> parent;
+    std::function<vertex_descriptor(vertex_descriptor)> find = [&](vertex_descriptor v) {
+      if(!parent.count(v)) parent[v] = v;
+      return parent[v] == v ? v : parent[v] = find(parent[v]);
+    };
+    std::size_t seam_edges = 0;
+    for(auto e : r->mesh.edges())
+    {
+      if(!r->seam[e]) continue;
+      ++seam_edges;
+      const auto a = find(r->mesh.vertex(e, 0)), b = find(r->mesh.vertex(e, 1));
+      EXPECT_NE(a, b) << "the cut graph has a cycle";
+      parent[a] = b;
+      EXPECT_FALSE(r->mesh.is_border(e)) << "a cut runs along the boundary";
+    }
+    EXPECT_EQ(seam_edges, r->report.seam_edges);
+    std::set<vertex_descriptor> roots_on_boundary, roots_with_cone;
+    for(auto& [v, p] : parent)
+      if(r->mesh.is_border(v)) roots_on_boundary.insert(find(v));
+    for(const Cone& c : cones) roots_with_cone.insert(find(c.vertex));
+    for(auto root : roots_with_cone) EXPECT_TRUE(roots_on_boundary.count(root)) << "a cut does not reach the boundary";
+
+    // Across a cut from a +pi cone the two sides differ by a rotation by pi: the halfedge
+    // vectors on both sides coincide (they would be opposite without the rotation).
+    double worst = 0;
+    for(auto e : r->mesh.edges())
+    {
+      if(!r->seam[e]) continue;
+      const auto h = r->mesh.halfedge(e), o = r->mesh.opposite(h);
+      const auto vh = r->uv[h] - r->uv[r->mesh.prev(h)], vo = r->uv[o] - r->uv[r->mesh.prev(o)];
+      worst = std::max(worst, std::sqrt((vh - vo).squared_length() / vh.squared_length()));
+    }
+    EXPECT_LT(worst, 1e-8);
+  }
+}
+
+TEST(Parameterization, RejectsInvalidConesAndNonDisks)
+{
+  const Reference_mesh& ref = reference("enneper", 400);
+  auto r = prepare(ref);
+  vertex_descriptor border, inner;
+  for(auto v : r->mesh.vertices()) (r->mesh.is_border(v) ? border : inner) = v;
+  auto message = [&](const std::vector<Cone>& cones) -> std::string {
+    try
+    {
+      parameterize(*r, cones);
+    }
+    catch(const std::invalid_argument& e)
+    {
+      return e.what();
+    }
+    return "no error";
+  };
+  EXPECT_NE(message({{border, 1}, {inner, -1}}).find("on the boundary"), std::string::npos);
+  EXPECT_NE(message({{inner, 1}, {inner, -1}}).find("given twice"), std::string::npos);
+  EXPECT_NE(message({{inner, 0}}).find("curvature 0"), std::string::npos);
+  EXPECT_NE(message({{inner, 2}}).find("at most pi"), std::string::npos);
+
+  auto topology_message = [](Mesh& m) -> std::string {
+    auto alpha = m.add_property_map<Mesh::Edge_index, double>("e:alpha", 0.0).first;
+    auto uv = m.add_property_map<Mesh::Halfedge_index, Kernel::Point_2>("h:uv").first;
+    auto u = m.add_property_map<vertex_descriptor, double>("v:log_scale").first;
+    auto seam = m.add_property_map<Mesh::Edge_index, bool>("e:seam").first;
+    try
+    {
+      QL::Quasiisothermic_parameterization<Mesh>().parameterize(m, alpha, {}, uv, u, seam);
+    }
+    catch(const std::invalid_argument& e)
+    {
+      return e.what();
+    }
+    return "no error";
+  };
+  Mesh closed;
+  CGAL::make_icosahedron(closed, Kernel::Point_3(0, 0, 0), 1.0);
+  EXPECT_NE(topology_message(closed).find("0 boundary loops, genus 0"), std::string::npos) << topology_message(closed);
+
+  Mesh annulus;
+  Reference_surfaces::copy_to_polygon_mesh(ref, annulus);
+  for(auto f : annulus.faces())
+  {
+    bool interior = true;
+    for(auto v : CGAL::vertices_around_face(annulus.halfedge(f), annulus)) interior = interior && !annulus.is_border(v);
+    if(interior)
+    {
+      CGAL::Euler::remove_face(annulus.halfedge(f), annulus);
+      break;
+    }
+  }
+  annulus.collect_garbage();
+  EXPECT_NE(topology_message(annulus).find("2 boundary loops, genus 0"), std::string::npos) << topology_message(annulus);
+
+  // A torus with one face removed: one boundary loop, genus 1.
+  Mesh handle;
+  const int N = 8;
+  std::vector<vertex_descriptor> vs;
+  for(int i = 0; i < N; ++i)
+    for(int j = 0; j < N; ++j)
+    {
+      const double a = 2 * pi * i / N, b = 2 * pi * j / N;
+      vs.push_back(handle.add_vertex(Kernel::Point_3((2 + std::cos(b)) * std::cos(a), (2 + std::cos(b)) * std::sin(a), std::sin(b))));
+    }
+  auto at = [&](int i, int j) { return vs[((i + N) % N) * N + (j + N) % N]; };
+  bool skipped = false;
+  for(int i = 0; i < N; ++i)
+    for(int j = 0; j < N; ++j)
+    {
+      handle.add_face(at(i, j), at(i + 1, j), at(i + 1, j + 1));
+      if(!skipped) skipped = true;
+      else handle.add_face(at(i, j), at(i + 1, j + 1), at(i, j + 1));
+    }
+  EXPECT_NE(topology_message(handle).find("1 boundary loop, genus 1"), std::string::npos) << topology_message(handle);
+}
+
+TEST(Parameterization, ProjectiveWeightsPreserveCircumcircles)
+{
+  const Reference_mesh& ref = reference("paraboloid", 1500);
+  auto r = prepare(ref);
+  parameterize(*r, cones_at_umbilics(ref, r->mesh));
+  double worst_projective = 0, worst_affine = 0, worst_length = 0;
+  for(auto f : r->mesh.faces())
+  {
+    std::array<Vec3, 3> p;
+    std::array<Vec2, 3> q;
+    std::array<double, 3> w;
+    int k = 0;
+    for(auto h : CGAL::halfedges_around_face(r->mesh.halfedge(f), r->mesh))
+    {
+      const auto& x = r->mesh.point(r->mesh.target(h));
+      p[k] = Vec3(x.x(), x.y(), x.z());
+      q[k] = Vec2(r->uv[h].x(), r->uv[h].y());
+      w[k] = QL::projective_weight(r->log_scale[r->mesh.target(h)]);
+      ++k;
+    }
+    // |uv_i - uv_j| = exp((u_i + u_j)/2) l_ij.
+    for(int i = 0; i < 3; ++i)
+    {
+      const int j = (i + 1) % 3;
+      const double predicted = std::exp(-0.5 * (std::log(w[i]) + std::log(w[j]))) * (p[i] - p[j]).norm();
+      worst_length = std::max(worst_length, std::abs((q[i] - q[j]).norm() / predicted - 1));
+    }
+    // The circumcircle of the surface triangle, mapped projectively, must be the
+    // circumcircle of the layout triangle.
+    const Vec3 a = p[1] - p[0], b = p[2] - p[0], n = a.cross(b);
+    const Vec3 centre = p[0] + (b.squaredNorm() * n.cross(a) + a.squaredNorm() * b.cross(n)) / (2 * n.squaredNorm());
+    const double radius = (p[0] - centre).norm();
+    const Vec2 a2 = q[1] - q[0], b2 = q[2] - q[0];
+    const double d = 2 * (a2.x() * b2.y() - a2.y() * b2.x());
+    const Vec2 c2 = q[0] + Vec2(b2.y() * a2.squaredNorm() - a2.y() * b2.squaredNorm(),
+                                a2.x() * b2.squaredNorm() - b2.x() * a2.squaredNorm()) / d;
+    const double radius2 = (q[0] - c2).norm();
+    const Vec3 e1 = a.normalized(), e2 = n.normalized().cross(e1);
+    Eigen::Matrix2d M;
+    M << a.dot(e1), b.dot(e1), a.dot(e2), b.dot(e2);
+    for(int s = 0; s < 8; ++s)
+    {
+      const double t = 2 * pi * (s + 0.3) / 8;
+      const Vec3 x = centre + radius * (std::cos(t) * e1 + std::sin(t) * e2);
+      const Eigen::Vector2d coeff = M.fullPivLu().solve(Eigen::Vector2d((x - p[0]).dot(e1), (x - p[0]).dot(e2)));
+      const std::array<double, 3> bary{1 - coeff[0] - coeff[1], coeff[0], coeff[1]};
+      Vec2 proj = Vec2::Zero(), affine = Vec2::Zero();
+      double weight = 0;
+      for(int i = 0; i < 3; ++i)
+      {
+        proj += bary[i] * w[i] * q[i];
+        weight += bary[i] * w[i];
+        affine += bary[i] * q[i];
+      }
+      proj /= weight;
+      worst_projective = std::max(worst_projective, std::abs((proj - c2).norm() / radius2 - 1));
+      worst_affine = std::max(worst_affine, std::abs((affine - c2).norm() / radius2 - 1));
+    }
+  }
+  EXPECT_LT(worst_length, 1e-8);
+  EXPECT_LT(worst_projective, 1e-7);
+  EXPECT_GT(worst_affine, 1e-3) << "the affine map must not preserve circles here, or the test proves nothing";
+  std::printf("[projective] circumcircle error %.2g (affine interpolation: %.2g)\n", worst_projective, worst_affine);
+}
+
+TEST(Parameterization, GridSpacingRule)
+{
+  const Reference_mesh& ref = reference("enneper", 3000);
+  auto r = prepare(ref);
+  QL::Parameterization_options cells;
+  cells.cells = 250;
+  parameterize(*r, {}, cells);
+  EXPECT_NEAR(r->report.parameter_area, 250, 1e-6);
+  EXPECT_NEAR(r->report.grid_spacing, std::sqrt(r->report.surface_area / 250), 1e-12);
+  QL::Parameterization_options spacing;
+  spacing.spacing_in_mean_edge_lengths = 4;
+  parameterize(*r, {}, spacing);
+  EXPECT_NEAR(r->report.grid_spacing, 4 * r->report.mean_edge_length, 1e-12);
+  EXPECT_NEAR(r->report.parameter_area, r->report.surface_area / std::pow(r->report.grid_spacing, 2), 1e-6);
+  parameterize(*r, {});
+  EXPECT_NEAR(r->report.grid_spacing,
+              std::max(1.5 * r->report.mean_edge_length, std::sqrt(r->report.surface_area / 1000)), 1e-12);
+}
+
+// ---------------------------------------------------------------------------------------
+// The qiso layout stage.
+
+namespace {
+
+struct Stage_run
+{
+  qiso::Pipeline p;
+  fs::path directory;
+};
+
+// A pipeline on a reference mesh written as OFF, with exact alpha as "e:alpha".
+std::unique_ptr<Stage_run> stage_pipeline(const std::string& name, const std::string& cones, const fs::path& dir)
+{
+  auto run = std::make_unique<Stage_run>();
+  const Reference_mesh& ref = reference(name, 3000);
+  const fs::path off = dir / (name + ".off");
+  Reference_surfaces::write_off(ref, off.string());
+  run->p.input = qiso::read_input_mesh(off.string());
+  run->p.options.cones = cones;
+  run->p.options.quiet = true;
+  run->p.progress = qiso::Progress(true);
+  qiso::Mesh& m = run->p.input.mesh;
+  auto dmax = m.add_property_map<qiso::Mesh::Vertex_index, Kernel::Vector_3>("v:dmax").first;
+  auto kmax = m.add_property_map<qiso::Mesh::Vertex_index, double>("v:kmax").first;
+  auto kmin = m.add_property_map<qiso::Mesh::Vertex_index, double>("v:kmin").first;
+  for(auto v : m.vertices())
+  {
+    const Vec3 d = ref.frames[v].dmax;
+    dmax[v] = Kernel::Vector_3(d.x(), d.y(), d.z());
+    kmax[v] = ref.frames[v].kmax;
+    kmin[v] = ref.frames[v].kmin;
+  }
+  auto alpha = m.add_property_map<qiso::Mesh::Edge_index, double>("e:alpha").first;
+  QL::compute_curvature_line_angles(m, dmax, alpha);
+  run->directory = dir / "out";
+  return run;
+}
+
+std::string write_text(const fs::path& path, const std::string& text)
+{
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+} // namespace
+
+TEST(LayoutStage, WritesLayoutObjThatReproducesTheCornerCoordinates)
+{
+  const fs::path dir = fresh_directory("stage");
+  const Reference_mesh& ref = reference("paraboloid", 3000);
+  std::ostringstream cone_text;
+  {
+    Mesh tmp;
+    Reference_surfaces::copy_to_polygon_mesh(ref, tmp);
+    cone_text << "# two lemons\n";
+    for(const Cone& c : cones_at_umbilics(ref, tmp)) cone_text << std::size_t(c.vertex) << ' ' << c.curvature_over_pi << '\n';
+  }
+  auto run = stage_pipeline("paraboloid", write_text(dir / "cones.txt", cone_text.str()), dir);
+  run->p.options.quads = 400;
+  {
+    qiso::Output_files out(run->directory);
+    qiso::run_layout_stage(run->p, out);
+    out.commit();
+  }
+  const qiso::Mesh& m = run->p.input.mesh;
+  const auto uv = m.property_map<qiso::Mesh::Halfedge_index, Kernel::Point_2>("h:uv").first;
+  ASSERT_TRUE((m.property_map<qiso::Mesh::Vertex_index, double>("v:log_scale").second));
+  const auto seam = m.property_map<qiso::Mesh::Edge_index, bool>("e:seam").first;
+  EXPECT_EQ(run->p.cones.size(), 2u);
+
+  // layout.obj: v in vertex order, one vt per corner, f v/vt.
+  std::ifstream in(run->directory / "layout.obj");
+  ASSERT_TRUE(in);
+  std::vector<Kernel::Point_3> v;
+  std::vector<Kernel::Point_2> vt;
+  std::vector<std::array<std::pair<std::size_t, std::size_t>, 3>> f;
+  for(std::string line; std::getline(in, line);)
+  {
+    std::istringstream ss(line);
+    std::string key;
+    ss >> key;
+    if(key == "v")
+    {
+      double x, y, z;
+      ASSERT_TRUE(bool(ss >> x >> y >> z)) << line;
+      v.emplace_back(x, y, z);
+    }
+    else if(key == "vt")
+    {
+      double x, y;
+      ASSERT_TRUE(bool(ss >> x >> y)) << line;
+      vt.emplace_back(x, y);
+    }
+    else if(key == "f")
+    {
+      std::array<std::pair<std::size_t, std::size_t>, 3> face;
+      for(auto& c : face)
+      {
+        std::string token;
+        ASSERT_TRUE(bool(ss >> token)) << line;
+        const auto slash = token.find('/');
+        ASSERT_NE(slash, std::string::npos) << line;
+        c = {std::stoul(token.substr(0, slash)), std::stoul(token.substr(slash + 1))};
+      }
+      std::string extra;
+      EXPECT_FALSE(bool(ss >> extra)) << "not a triangle: " << line;
+      f.push_back(face);
+    }
+    else
+      EXPECT_TRUE(key.empty() || key[0] == '#') << line;
+  }
+  ASSERT_EQ(v.size(), m.number_of_vertices());
+  ASSERT_EQ(vt.size(), 3 * m.number_of_faces());
+  ASSERT_EQ(f.size(), m.number_of_faces());
+  for(auto x : m.vertices()) EXPECT_EQ(v[x], m.point(x));
+  std::size_t k = 0;
+  double worst = 0;
+  for(auto face : m.faces())
+  {
+    int c = 0;
+    for(auto h : CGAL::halfedges_around_face(m.halfedge(face), m))
+    {
+      EXPECT_EQ(f[k][c].first, std::size_t(m.target(h)) + 1);
+      worst = std::max(worst, std::sqrt(CGAL::squared_distance(vt.at(f[k][c].second - 1), uv[h])));
+      ++c;
+    }
+    ++k;
+  }
+  EXPECT_LT(worst, 1e-12);
+
+  // cones.txt lists the cones; the report has its sections.
+  std::ifstream cones_file(run->directory / "cones.txt");
+  std::size_t a, b;
+  int ka, kb;
+  ASSERT_TRUE(bool(cones_file >> a >> ka >> b >> kb));
+  EXPECT_EQ(ka + kb, 2);
+  const qiso::Json& report = run->p.report;
+  for(const char* section : {"boundary", "cones", "conformal", "layout", "modulus"})
+    EXPECT_NE(report.find(section), nullptr) << section;
+  std::ostringstream dumped;
+  report.write(dumped);
+  for(const char* key : {"\"gauss_bonnet_residual\"", "\"required_cone_curvature_over_pi\": 2", "\"iterations\"",
+                         "\"max_angle_error\"", "\"factorizations\"", "\"seconds\"", "\"solver\"", "\"mean\"", "\"std\"",
+                         "\"edges\"", "\"boundary_edges\"", "\"theta_min\""})
+    EXPECT_NE(dumped.str().find(key), std::string::npos) << key;
+  // About the requested number of cells.
+  std::size_t seams = 0;
+  for(auto e : m.edges()) seams += seam[e] ? 1 : 0;
+  EXPECT_GT(seams, 0u);
+  std::cout << dumped.str().substr(0, 3000) << '\n';
+}
+
+TEST(LayoutStage, AutoConesFindTheUmbilicsAndMakeTheLayoutSeamless)
+{
+  // The paraboloid z = 2x^2 + y^2 has two umbilics, lemons of index +1/2: two +pi cones.
+  const fs::path dir = fresh_directory("auto");
+  const Reference_mesh& ref = reference("paraboloid", 3000);
+  auto run = stage_pipeline("paraboloid", "auto", dir);
+  qiso::Output_files out(run->directory);
+  qiso::run_layout_stage(run->p, out);
+  ASSERT_EQ(run->p.cones.size(), 2u);
+  double mean_edge = 0;
+  const qiso::Mesh& m = run->p.input.mesh;
+  for(auto e : m.edges()) mean_edge += std::sqrt(CGAL::squared_distance(m.point(m.source(m.halfedge(e))),
+                                                                         m.point(m.target(m.halfedge(e)))));
+  mean_edge /= double(m.number_of_edges());
+  for(const auto& c : run->p.cones)
+  {
+    EXPECT_EQ(c.curvature_over_pi, 1);
+    double nearest = std::numeric_limits<double>::infinity();
+    for(const auto& u : ref.umbilics) nearest = std::min(nearest, (ref.points[c.vertex] - u.position).norm());
+    EXPECT_LT(nearest, 3 * mean_edge);
+  }
+  qiso::Json& report = run->p.report;
+  EXPECT_LT(report["seamless"]["max_seam_defect"].number(), 1e-9);
+  EXPECT_LT(report["modulus"]["mean"].number(), 0.05);
+  std::ostringstream dumped;
+  run->p.report.write(dumped);
+  EXPECT_NE(dumped.str().find("\"source\": \"auto\""), std::string::npos);
+}
+
+TEST(LayoutStage, BadConeFilesAreRefusedAndWriteNothing)
+{
+  const fs::path dir = fresh_directory("bad_cones");
+  const Reference_mesh& ref = reference("paraboloid", 3000);
+  Mesh tmp;
+  Reference_surfaces::copy_to_polygon_mesh(ref, tmp);
+  const auto good = cones_at_umbilics(ref, tmp);
+  std::size_t border = 0;
+  for(auto v : tmp.vertices())
+    if(tmp.is_border(v)) border = v;
+  const std::string g0 = std::to_string(std::size_t(good[0].vertex)), g1 = std::to_string(std::size_t(good[1].vertex));
+  const std::vector<std::pair<std::string, std::string>> cases = {
+    {g0 + " 0.5\n" + g1 + " 1\n", "integer multiple of pi"},
+    {g0 + " 1\n" + std::to_string(tmp.number_of_vertices() + 5) + " 1\n", "out of range"},
+    {g0 + " 1\n" + std::to_string(border) + " 1\n", "on the boundary"},
+    {g0 + " 1\n" + g0 + " 1\n", "already a cone"},
+    {g0 + " 1 7\n", "expected 'vertex_index curvature_over_pi'"},
+    {"-3 1\n", "non-negative integer"},
+    {g0 + " 1\n", "Gauss-Bonnet fails"},
+    {g0 + " -1\n" + g1 + " -1\n", "Gauss-Bonnet fails"},
+  };
+  const fs::path off = dir / "paraboloid.off";
+  Reference_surfaces::write_off(ref, off.string());
+  int index = 0;
+  for(const auto& [text, expected] : cases)
+  {
+    const std::string file = write_text(dir / ("cones" + std::to_string(index++) + ".txt"), text);
+    // In process: the stage throws, the staged output is discarded.
+    auto run = stage_pipeline("paraboloid", file, dir);
+    {
+      qiso::Output_files out(run->directory);
+      try
+      {
+        qiso::run_layout_stage(run->p, out);
+        ADD_FAILURE() << "no error for " << text;
+      }
+      catch(const std::exception& e)
+      {
+        EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+      }
+      EXPECT_FALSE((run->p.input.mesh.property_map<qiso::Mesh::Halfedge_index, Kernel::Point_2>("h:uv").second));
+    }
+    EXPECT_FALSE(fs::exists(run->directory));
+
+    // Through the qiso executable: exit 1, one error line, no output directory. The
+    // Gauss-Bonnet cases need the curvature stage, which may not be in this build; the
+    // file checks come before it.
+    if(expected == "Gauss-Bonnet fails") continue;
+    const fs::path outdir = dir / ("cli" + std::to_string(index));
+    const std::string command = std::string(QISO_EXECUTABLE) + " '" + off.string() + "' --stage layout --quiet --cones '" +
+                                file + "' -o '" + outdir.string() + "' 2>&1";
+    FILE* pipe = ::popen(command.c_str(), "r");
+    ASSERT_NE(pipe, nullptr);
+    std::string output;
+    char buffer[512];
+    while(std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
+    const int status = ::pclose(pipe);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << output;
+    EXPECT_EQ(output.rfind("qiso: error: ", 0), 0u) << output;
+    EXPECT_NE(output.find(expected), std::string::npos) << output;
+    EXPECT_FALSE(fs::exists(outdir)) << output;
+  }
+}
