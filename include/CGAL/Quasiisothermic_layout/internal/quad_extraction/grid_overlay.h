@@ -1,0 +1,589 @@
+// Copyright (c) 2026 The Quasiisothermic_layout authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// The overlay of the integer grid on a seamless layout: every triangle is cut by the grid
+// lines into pieces, each piece the intersection of the triangle with one grid cell. The
+// pieces and their sides form a halfedge structure on the surface: every side knows the
+// side of the neighbouring piece along the same segment (its twin), across triangle
+// edges and across seams.
+//
+// Points are symbolic and every decision is an exact predicate on the layout's doubles:
+// a point is a mesh vertex, a crossing of a grid line with the interior of an edge
+// (computed once per edge, in the chart of the edge's canonical side, and mapped to the
+// other side through the exact chart transition), or a grid point inside a triangle.
+// Whether a point lies left or right of a grid line is a comparison of a coordinate with
+// an integer, or the sign of an orientation determinant with an integer point.
+
+#ifndef CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_QUAD_EXTRACTION_GRID_OVERLAY_H
+#define CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_QUAD_EXTRACTION_GRID_OVERLAY_H
+
+#include <CGAL/Quasiisothermic_layout/internal/quad_extraction/seamless_layout.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <utility>
+#include <string>
+#include <tuple>
+#include <vector>
+
+namespace CGAL {
+namespace Quasiisothermic_layout {
+namespace internal {
+namespace quad_extraction {
+
+/// A crossing of a grid line with the interior of an edge, in the chart of the edge's
+/// canonical side; it lies on the line {x[a] = value[a]} for every axis a with on[a].
+struct Edge_crossing
+{
+  Grid_integer value[2] = {0, 0};
+  bool on[2] = {false, false};
+  double lambda = 0; // position along the canonical side, from its source (0) to its target (1)
+};
+
+/// One side of a piece: the segment from `origin` to the origin of the next side.
+struct Overlay_side
+{
+  enum : unsigned char { on_grid_line = 1, on_border = 2 };
+  int origin = -1;
+  int twin = -1; // the side of the other piece along the same segment; -1 on the border
+  int piece = -1;
+  unsigned char flags = 0;
+};
+
+/// The overlay. Vertex ids: [0, V) the mesh vertices, then the edge crossings in edge
+/// order, then the grid points inside triangles.
+struct Grid_overlay
+{
+  std::size_t number_of_mesh_vertices = 0;
+  std::vector<std::size_t> crossing_begin; // per edge, and one past the last
+  std::vector<Edge_crossing> crossings;
+  std::vector<int> crossing_edge;
+  std::vector<int> face_point_face;
+  std::vector<std::array<Grid_integer, 2>> face_point_grid;
+
+  std::vector<int> piece_begin; // per piece, and one past the last
+  std::vector<int> piece_face;
+  std::vector<Overlay_side> sides;
+  std::vector<int> vertex_piece; // a piece with the mesh vertex as a corner, or -1
+
+  std::size_t number_of_vertices() const
+  {
+    return number_of_mesh_vertices + crossings.size() + face_point_face.size();
+  }
+  std::size_t number_of_pieces() const { return piece_face.size(); }
+  int next(int s) const
+  {
+    const int p = sides[std::size_t(s)].piece;
+    return s + 1 == piece_begin[std::size_t(p) + 1] ? piece_begin[std::size_t(p)] : s + 1;
+  }
+  int target(int s) const { return sides[std::size_t(next(s))].origin; }
+
+  enum class Kind { mesh_vertex, edge_crossing, face_point };
+  Kind kind(int id) const
+  {
+    if(std::size_t(id) < number_of_mesh_vertices) return Kind::mesh_vertex;
+    if(std::size_t(id) < number_of_mesh_vertices + crossings.size()) return Kind::edge_crossing;
+    return Kind::face_point;
+  }
+  const Edge_crossing& crossing(int id) const { return crossings[std::size_t(id) - number_of_mesh_vertices]; }
+  int edge_of_crossing(int id) const { return crossing_edge[std::size_t(id) - number_of_mesh_vertices]; }
+  std::size_t face_point_index(int id) const { return std::size_t(id) - number_of_mesh_vertices - crossings.size(); }
+};
+
+namespace overlay_detail {
+
+/// A point of one triangle, in the triangle's chart.
+struct Local_point
+{
+  enum Kind : unsigned char { corner, side_crossing, grid_point };
+  int id = -1;
+  Kind kind = corner;
+  int index = 0;    // corner index, or side index
+  int position = 0; // position along the side, in the face's order (side crossings)
+  bool on[2] = {false, false};
+  Grid_integer value[2] = {0, 0};
+  Uv approximate{{0, 0}};
+};
+
+/// What a polygon side lies on: side `side` of the triangle, or the grid line
+/// {x[axis] = value} (a chord through the triangle's interior) when side < 0.
+struct Support
+{
+  int side = -1;
+  int axis = 0;
+  Grid_integer value = 0;
+};
+
+struct Entry
+{
+  int point;       // local point
+  Support support; // of the side from this point to the next one
+};
+using Polygon = std::vector<Entry>;
+
+inline int sign(double x) { return (x > 0) - (x < 0); }
+
+} // namespace overlay_detail
+
+/// Cuts every triangle of the seamless layout by the integer grid.
+inline Grid_overlay build_grid_overlay(const Layout_mesh& mesh, const Seamless_layout& layout)
+{
+  using namespace overlay_detail;
+  const std::size_t nf = mesh.number_of_faces(), ne = mesh.number_of_edges();
+  Grid_overlay G;
+  G.number_of_mesh_vertices = mesh.number_of_vertices;
+  const int nv = int(mesh.number_of_vertices);
+
+  // Crossings of every edge, in the chart of its canonical side, ordered along it.
+  G.crossing_begin.resize(ne + 1);
+  std::vector<Grid_integer> line_values[2];
+  for(std::size_t e = 0; e < ne; ++e)
+  {
+    G.crossing_begin[e] = G.crossings.size();
+    const auto& s = mesh.edge_sides[e];
+    const Uv A = layout.corner_uv[std::size_t(s[0])][std::size_t((s[1] + 2) % 3)];
+    const Uv B = layout.corner_uv[std::size_t(s[0])][std::size_t(s[1])];
+    const double d[2] = {B[0] - A[0], B[1] - A[1]};
+    for(int a = 0; a < 2; ++a)
+    {
+      auto& list = line_values[a];
+      list.clear();
+      if(A[a] < B[a])
+        for(double x = std::floor(A[a]) + 1; x < B[a]; ++x) list.push_back(Grid_integer(x));
+      else if(A[a] > B[a])
+        for(double x = std::ceil(A[a]) - 1; x > B[a]; --x) list.push_back(Grid_integer(x));
+    }
+    const int slope_sign = sign(d[0]) * sign(d[1]);
+    std::size_t iu = 0, iv = 0;
+    const auto& U = line_values[0];
+    const auto& V = line_values[1];
+    while(iu < U.size() || iv < V.size())
+    {
+      Edge_crossing c;
+      int order; // < 0: the u line comes first, > 0: the v line, 0: both at once
+      if(iu == U.size()) order = 1;
+      else if(iv == V.size()) order = -1;
+      else order = -orientation(A, B, Uv{{double(U[iu]), double(V[iv])}}) * slope_sign;
+      if(order <= 0)
+      {
+        c.on[0] = true;
+        c.value[0] = U[iu];
+        c.lambda = (double(U[iu]) - A[0]) / d[0];
+      }
+      if(order >= 0)
+      {
+        c.on[1] = true;
+        c.value[1] = V[iv];
+        if(order > 0 || std::abs(d[1]) > std::abs(d[0])) c.lambda = (double(V[iv]) - A[1]) / d[1];
+      }
+      if(order <= 0) ++iu;
+      if(order >= 0) ++iv;
+      // An edge along a grid line: all its crossings are on that line too.
+      for(int a = 0; a < 2; ++a)
+        if(d[a] == 0 && is_integer(A[a]))
+        {
+          c.on[a] = true;
+          c.value[a] = Grid_integer(A[a]);
+        }
+      c.lambda = std::min(1.0, std::max(0.0, c.lambda));
+      G.crossings.push_back(c);
+      G.crossing_edge.push_back(int(e));
+    }
+  }
+  G.crossing_begin[ne] = G.crossings.size();
+
+  // Slots: the segments between consecutive points along an edge, n + 1 per edge with n
+  // crossings, each with the side of the piece on either side of the edge.
+  std::vector<std::array<int, 2>> slot_side(G.crossings.size() + ne, {{-1, -1}});
+  auto slot_begin = [&](std::size_t e) { return G.crossing_begin[e] + e; };
+
+  G.vertex_piece.assign(mesh.number_of_vertices, -1);
+  G.piece_begin.reserve(nf + G.crossings.size() + 1);
+  G.piece_face.reserve(nf + G.crossings.size());
+  G.sides.reserve(3 * nf + 4 * G.crossings.size());
+  G.piece_begin.push_back(0);
+
+  std::vector<Local_point> points;
+  Polygon triangle, rest, left, right, strip_rest;
+  std::vector<Polygon> strips;
+  std::vector<Grid_integer> strip_right; // the u line on the right of each strip
+  std::vector<std::tuple<int, int, int>> chords; // (smaller id, larger id, side)
+  std::vector<std::pair<Grid_integer, int>> previous_points, current_points; // (v, local point)
+  struct Side_index
+  {
+    Grid_integer first = 0;
+    int step = 0;
+    std::vector<int> point; // ordinal -> local point
+  };
+  std::array<std::array<Side_index, 2>, 3> side_index;
+  std::array<int, 3> side_count{}, side_first_point{};
+  std::array<bool, 3> side_canonical{}, side_on_grid{};
+
+  for(std::size_t f = 0; f < nf; ++f)
+  {
+    const auto& P = layout.corner_uv[f];
+    points.clear();
+    chords.clear();
+    for(int k = 0; k < 3; ++k)
+    {
+      Local_point c;
+      c.id = mesh.corner_vertex[f][std::size_t(k)];
+      c.kind = Local_point::corner;
+      c.index = k;
+      for(int a = 0; a < 2; ++a)
+        if(is_integer(P[std::size_t(k)][std::size_t(a)]))
+        {
+          c.on[a] = true;
+          c.value[a] = Grid_integer(P[std::size_t(k)][std::size_t(a)]);
+        }
+      c.approximate = P[std::size_t(k)];
+      points.push_back(c);
+    }
+    // Most triangles of a fine mesh meet no grid line: they are one piece.
+    bool uncut = true;
+    for(int k = 0; k < 3 && uncut; ++k)
+    {
+      const std::size_t e = std::size_t(mesh.side_edge[f][std::size_t(k)]);
+      uncut = G.crossing_begin[e + 1] == G.crossing_begin[e];
+    }
+    if(uncut)
+    {
+      for(int k = 0; k < 3; ++k)
+      {
+        const Uv& A = P[std::size_t((k + 2) % 3)];
+        const Uv& B = P[std::size_t(k)];
+        side_count[std::size_t(k)] = 0;
+        side_canonical[std::size_t(k)] = mesh.is_canonical_side(int(f), k);
+        side_on_grid[std::size_t(k)] = (A[0] == B[0] && is_integer(A[0])) || (A[1] == B[1] && is_integer(A[1]));
+      }
+    }
+    // The crossings of each side, in the face's chart and order.
+    for(int k = 0; k < 3 && !uncut; ++k)
+    {
+      const std::size_t e = std::size_t(mesh.side_edge[f][std::size_t(k)]);
+      const bool canonical = mesh.is_canonical_side(int(f), k);
+      side_canonical[std::size_t(k)] = canonical;
+      const Grid_transform& T = layout.edge_transition[e];
+      const std::size_t b = G.crossing_begin[e], n = G.crossing_begin[e + 1] - b;
+      side_count[std::size_t(k)] = int(n);
+      side_first_point[std::size_t(k)] = int(points.size());
+      const Uv& A = P[std::size_t((k + 2) % 3)];
+      const Uv& B = P[std::size_t(k)];
+      for(std::size_t q = 0; q < n; ++q)
+      {
+        const std::size_t cq = canonical ? q : n - 1 - q;
+        const Edge_crossing& c = G.crossings[b + cq];
+        Local_point lp;
+        lp.id = nv + int(b + cq);
+        lp.kind = Local_point::side_crossing;
+        lp.index = k;
+        lp.position = int(q);
+        if(canonical || T.is_identity())
+        {
+          for(int a = 0; a < 2; ++a)
+          {
+            lp.on[a] = c.on[a];
+            lp.value[a] = c.value[a];
+          }
+        }
+        else if(c.on[0] && c.on[1])
+        {
+          const Uv p = T.apply(Uv{{double(c.value[0]), double(c.value[1])}});
+          lp.on[0] = lp.on[1] = true;
+          lp.value[0] = Grid_integer(p[0]);
+          lp.value[1] = Grid_integer(p[1]);
+        }
+        else
+        {
+          const int a = c.on[0] ? 0 : 1;
+          const auto line = T.apply_to_line(a, c.value[a]);
+          lp.on[line.first] = true;
+          lp.value[line.first] = line.second;
+        }
+        const double t = canonical ? c.lambda : 1 - c.lambda;
+        lp.approximate = {{A[0] + t * (B[0] - A[0]), A[1] + t * (B[1] - A[1])}};
+        points.push_back(lp);
+      }
+      // Index the crossings by grid line, and check them against this chart.
+      side_on_grid[std::size_t(k)] = false;
+      for(int a = 0; a < 2; ++a)
+      {
+        Side_index& index = side_index[std::size_t(k)][std::size_t(a)];
+        index.point.clear();
+        index.step = A[a] < B[a] ? 1 : (A[a] > B[a] ? -1 : 0);
+        index.first = index.step > 0 ? Grid_integer(std::floor(A[a]) + 1) : Grid_integer(std::ceil(A[a]) - 1);
+        if(index.step == 0)
+        {
+          // No grid line of this axis crosses the side; it may lie on one.
+          if(is_integer(A[a])) side_on_grid[std::size_t(k)] = true;
+          continue;
+        }
+        for(std::size_t q = 0; q < n; ++q)
+        {
+          const Local_point& lp = points[std::size_t(side_first_point[std::size_t(k)]) + q];
+          if(!lp.on[a]) continue;
+          if(lp.value[a] != index.first + Grid_integer(index.step) * Grid_integer(index.point.size()))
+            throw Quad_extraction_error("internal error: the crossings of " + mesh.edge_name(e) +
+                                        " do not match between its two sides");
+          index.point.push_back(side_first_point[std::size_t(k)] + int(q));
+        }
+        {
+          const Grid_integer count =
+            index.step > 0 ? Grid_integer(std::ceil(B[a])) - index.first : index.first - Grid_integer(std::floor(B[a]));
+          if(count != Grid_integer(index.point.size()))
+            throw Quad_extraction_error("internal error: the crossings of " + mesh.edge_name(e) +
+                                        " do not match between its two sides");
+        }
+      }
+    }
+
+    // Which side of the line {x[axis] = c} a local point is on.
+    auto classify = [&](const Local_point& p, int axis, Grid_integer c) -> int {
+      if(p.on[axis]) return (p.value[axis] > c) - (p.value[axis] < c);
+      if(p.kind == Local_point::corner)
+      {
+        const double x = P[std::size_t(p.index)][std::size_t(axis)], y = double(c);
+        return (x > y) - (x < y);
+      }
+      // A crossing of side k with the line {x[other] = value[other]} only.
+      const int k = p.index, other = 1 - axis;
+      const Uv& A = P[std::size_t((k + 2) % 3)];
+      const Uv& B = P[std::size_t(k)];
+      Uv q;
+      q[std::size_t(axis)] = double(c);
+      q[std::size_t(other)] = double(p.value[other]);
+      const int o = orientation(A, B, q);
+      // For X on AB and Q on the same line {x[other] = const}: the orientation of (A, B, Q)
+      // is sign(dv) * (u_X - u_Q) for axis u, and -sign(du) * (v_X - v_Q) for axis v.
+      return axis == 0 ? o * sign(B[1] - A[1]) : -o * sign(B[0] - A[0]);
+    };
+
+    // The point where the polygon side with support `s` meets the line {x[axis] = c}.
+    Grid_integer previous_line = 0, current_line = 0;
+    previous_points.clear();
+    current_points.clear();
+    auto intersection = [&](const Support& s, int axis, Grid_integer c) -> int {
+      if(s.side >= 0)
+      {
+        const Side_index& index = side_index[std::size_t(s.side)][std::size_t(axis)];
+        const Grid_integer ordinal = (c - index.first) * Grid_integer(index.step);
+        if(index.step == 0 || ordinal < 0 || ordinal >= Grid_integer(index.point.size()))
+          throw Quad_extraction_error("internal error: a grid line misses a crossing of face " + std::to_string(f));
+        return index.point[std::size_t(ordinal)];
+      }
+      // A grid point on a u chord (the v lines cut the strips): made by the strip on the
+      // left of the chord, found again, in increasing v, by the strip on its right.
+      if(s.value == previous_line)
+      {
+        auto it = std::lower_bound(previous_points.begin(), previous_points.end(), std::make_pair(c, -1));
+        if(it == previous_points.end() || it->first != c)
+          throw Quad_extraction_error("internal error: a grid point of face " + std::to_string(f) +
+                                      " is seen from one side of its grid line only");
+        return it->second;
+      }
+      if(s.value != current_line)
+        throw Quad_extraction_error("internal error: a chord of face " + std::to_string(f) + " is out of order");
+      Local_point lp;
+      lp.id = nv + int(G.crossings.size() + G.face_point_face.size());
+      lp.kind = Local_point::grid_point;
+      lp.on[0] = lp.on[1] = true;
+      lp.value[0] = s.value;
+      lp.value[1] = c;
+      lp.approximate = {{double(s.value), double(c)}};
+      G.face_point_face.push_back(int(f));
+      G.face_point_grid.push_back({{s.value, c}});
+      const int index = int(points.size());
+      points.push_back(lp);
+      current_points.emplace_back(c, index);
+      return index;
+    };
+
+    // Splits a convex polygon by {x[axis] = c} into the parts below and above the line.
+    std::vector<int> cls;
+    auto split = [&](const Polygon& poly, int axis, Grid_integer c, Polygon& below, Polygon& above) {
+      below.clear();
+      above.clear();
+      const std::size_t n = poly.size();
+      cls.resize(n);
+      bool negative = false, positive = false;
+      for(std::size_t i = 0; i < n; ++i)
+      {
+        cls[i] = classify(points[std::size_t(poly[i].point)], axis, c);
+        negative |= cls[i] < 0;
+        positive |= cls[i] > 0;
+      }
+      if(!positive)
+      {
+        below = poly;
+        return;
+      }
+      if(!negative)
+      {
+        above = poly;
+        return;
+      }
+      const Support chord{-1, axis, c};
+      for(std::size_t i = 0; i < n; ++i)
+      {
+        const std::size_t j = (i + 1) % n;
+        const int si = cls[i], sj = cls[j];
+        const Entry& entry = poly[i];
+        if(si <= 0) below.push_back({entry.point, (si == 0 && sj > 0) ? chord : entry.support});
+        if(si >= 0) above.push_back({entry.point, (si == 0 && sj < 0) ? chord : entry.support});
+        if(si * sj < 0)
+        {
+          const int x = intersection(entry.support, axis, c);
+          if(si < 0)
+          {
+            below.push_back({x, chord});
+            above.push_back({x, entry.support});
+          }
+          else
+          {
+            above.push_back({x, chord});
+            below.push_back({x, entry.support});
+          }
+        }
+      }
+    };
+
+    // The triangle: corner 2 -> (side 0) -> corner 0 -> (side 1) -> corner 1 -> (side 2).
+    // The crossings become vertices as the grid lines cut the sides.
+    triangle = {{2, Support{0, 0, 0}}, {0, Support{1, 0, 0}}, {1, Support{2, 0, 0}}};
+
+    auto emit_piece = [&](const Polygon& poly) {
+      const int piece = int(G.piece_face.size());
+      G.piece_face.push_back(int(f));
+      for(std::size_t i = 0; i < poly.size(); ++i)
+      {
+        const Local_point& a = points[std::size_t(poly[i].point)];
+        const Local_point& b = points[std::size_t(poly[(i + 1) % poly.size()].point)];
+        const Support& s = poly[i].support;
+        Overlay_side side;
+        side.origin = a.id;
+        side.piece = piece;
+        const int index = int(G.sides.size());
+        if(a.kind == Local_point::corner && G.vertex_piece[std::size_t(a.id)] < 0) G.vertex_piece[std::size_t(a.id)] = piece;
+        if(s.side >= 0)
+        {
+          const int k = s.side;
+          const std::size_t e = std::size_t(mesh.side_edge[f][std::size_t(k)]);
+          if(side_on_grid[std::size_t(k)]) side.flags |= Overlay_side::on_grid_line;
+          if(mesh.is_border_edge(int(e))) side.flags |= Overlay_side::on_border;
+          int position; // of the start point along the side, -1 for its first corner
+          if(a.kind == Local_point::corner && a.index == (k + 2) % 3) position = -1;
+          else if(a.kind == Local_point::side_crossing && a.index == k) position = a.position;
+          else throw Quad_extraction_error("internal error: a piece side of face " + std::to_string(f) + " leaves its edge");
+          const int n = side_count[std::size_t(k)];
+          const int slot = side_canonical[std::size_t(k)] ? position + 1 : n - (position + 1);
+          auto& cell = slot_side[slot_begin(e) + std::size_t(slot)][side_canonical[std::size_t(k)] ? 0 : 1];
+          if(cell >= 0) throw Quad_extraction_error("internal error: two pieces of face " + std::to_string(f) + " share an edge segment");
+          cell = index;
+        }
+        else
+        {
+          side.flags |= Overlay_side::on_grid_line;
+          chords.emplace_back(std::min(a.id, b.id), std::max(a.id, b.id), index);
+        }
+        G.sides.push_back(side);
+      }
+      G.piece_begin.push_back(int(G.sides.size()));
+    };
+    if(uncut)
+    {
+      emit_piece(triangle);
+      continue;
+    }
+
+    // Strips between consecutive u lines, then pieces between consecutive v lines. (The
+    // polygons are assigned into kept vectors, whose storage is reused from face to face.)
+    std::size_t strip_count = 0;
+    auto add_strip = [&](const Polygon& poly, Grid_integer right_line) {
+      if(strips.size() == strip_count) strips.emplace_back();
+      strips[strip_count] = poly;
+      if(strip_right.size() == strip_count) strip_right.emplace_back();
+      strip_right[strip_count++] = right_line;
+    };
+    {
+      const double lo = std::min({P[0][0], P[1][0], P[2][0]}), hi = std::max({P[0][0], P[1][0], P[2][0]});
+      rest = triangle;
+      for(double x = std::ceil(lo); x <= hi; ++x)
+      {
+        split(rest, 0, Grid_integer(x), left, right);
+        if(!left.empty()) add_strip(left, Grid_integer(x));
+        rest.swap(right);
+        if(rest.empty()) break;
+      }
+      if(!rest.empty()) add_strip(rest, Grid_integer(std::floor(hi)) + 1);
+    }
+    for(std::size_t si = 0; si < strip_count; ++si)
+    {
+      const Polygon& strip = strips[si];
+      previous_line = si > 0 ? strip_right[si - 1] : std::numeric_limits<Grid_integer>::min();
+      current_line = strip_right[si];
+      previous_points.swap(current_points);
+      current_points.clear();
+      double lo = strip.empty() ? 0 : points[std::size_t(strip[0].point)].approximate[1], hi = lo;
+      for(const Entry& en : strip)
+      {
+        lo = std::min(lo, points[std::size_t(en.point)].approximate[1]);
+        hi = std::max(hi, points[std::size_t(en.point)].approximate[1]);
+      }
+      const double margin = 1e-7 * (1 + std::max(std::abs(lo), std::abs(hi)));
+      strip_rest = strip;
+      for(double y = std::ceil(lo - margin); y <= hi + margin; ++y)
+      {
+        split(strip_rest, 1, Grid_integer(y), left, right);
+        if(!left.empty()) emit_piece(left);
+        strip_rest.swap(right);
+        if(strip_rest.empty()) break;
+      }
+      if(!strip_rest.empty()) emit_piece(strip_rest);
+    }
+
+    // Chords are shared by two pieces of this face.
+    std::sort(chords.begin(), chords.end());
+    if(chords.size() % 2 != 0) throw Quad_extraction_error("internal error: an unpaired chord in face " + std::to_string(f));
+    for(std::size_t i = 0; i < chords.size(); i += 2)
+    {
+      const auto& a = chords[i];
+      const auto& b = chords[i + 1];
+      if(std::get<0>(a) != std::get<0>(b) || std::get<1>(a) != std::get<1>(b))
+        throw Quad_extraction_error("internal error: an unpaired chord in face " + std::to_string(f));
+      G.sides[std::size_t(std::get<2>(a))].twin = std::get<2>(b);
+      G.sides[std::size_t(std::get<2>(b))].twin = std::get<2>(a);
+    }
+  }
+
+  // Twins across edges.
+  for(std::size_t e = 0; e < ne; ++e)
+  {
+    const std::size_t n = G.crossing_begin[e + 1] - G.crossing_begin[e];
+    const bool border = mesh.is_border_edge(int(e));
+    for(std::size_t s = 0; s <= n; ++s)
+    {
+      const auto& pair = slot_side[slot_begin(e) + s];
+      if(pair[0] < 0 || (!border && pair[1] < 0))
+        throw Quad_extraction_error("internal error: a segment of " + mesh.edge_name(e) + " has no piece");
+      if(border) continue;
+      Overlay_side& a = G.sides[std::size_t(pair[0])];
+      Overlay_side& b = G.sides[std::size_t(pair[1])];
+      if(a.origin != G.target(pair[1]) || b.origin != G.target(pair[0]))
+        throw Quad_extraction_error("internal error: the segments of " + mesh.edge_name(e) +
+                                    " do not match between its two sides");
+      a.twin = pair[1];
+      b.twin = pair[0];
+    }
+  }
+  return G;
+}
+
+} // namespace quad_extraction
+} // namespace internal
+} // namespace Quasiisothermic_layout
+} // namespace CGAL
+
+#endif // CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_QUAD_EXTRACTION_GRID_OVERLAY_H
