@@ -50,6 +50,7 @@ void describe_input(Pipeline& p)
   Json& in = p.report["input"];
   in["path"] = p.input.path;
   in["format"] = p.input.format;
+  in["file_vertices"] = p.input.file_vertices;
   in["vertices"] = m.number_of_vertices();
   in["file_faces"] = p.input.file_faces;
   in["triangulated_polygons"] = p.input.triangulated_faces;
@@ -58,6 +59,13 @@ void describe_input(Pipeline& p)
   in["boundary_edges"] = border_edges;
   in["mean_edge_length"] = p.mean_edge_length;
   in["bbox_diagonal"] = p.bbox_diagonal;
+  const Input_repairs& r = p.input.repairs;
+  Json& repairs = in["repairs"];
+  repairs["merged_vertices"] = r.merged_vertices;
+  repairs["collapsed_faces"] = r.collapsed_faces;
+  repairs["reoriented_faces"] = r.reoriented_faces;
+  repairs["triangulated_polygons"] = r.triangulated_polygons;
+  repairs["repaired_degenerate_faces"] = r.repaired_degenerate_faces;
 }
 
 void record_options(Pipeline& p)
@@ -172,6 +180,10 @@ int main(int argc, char** argv)
   catch(const std::exception& e)
   {
     std::cerr << "qiso: error: " << e.what() << '\n';
+  }
+  catch(...)
+  {
+    std::cerr << "qiso: error: internal error (unknown exception)\n";
   }
   return 1;
 }

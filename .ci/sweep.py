@@ -1,0 +1,418 @@
+#!/usr/bin/env python3
+# Copyright (c) 2026 The Quasiisothermic_layout authors.
+# SPDX-License-Identifier: GPL-3.0-or-later
+#
+# The sweep: every mesh of the shared data set (when present) and of CGAL's data set goes
+# through `qiso` (all stages this build has). For each mesh the topology is computed here,
+# independently of qiso, from the file itself:
+# - a disk (one component, one boundary loop, Euler characteristic 1, manifold, after
+#   merging exact duplicate vertices) must run through every stage with valid outputs,
+#   unless qiso refuses it for a reason that is not about topology and is listed in
+#   ACCEPTED_REFUSALS (e.g. zero-area triangles it cannot repair);
+# - any other mesh must be refused cleanly: exit code 1, one line on stderr, no output.
+# A crash, a hang (per-mesh time limit), invalid output, inner-quad S-isothermic residuals
+# above 1e-4 after optimisation, or a topology disagreement fails the sweep. It prints one table row per mesh and a closing "sweep: N passed, M failed" line.
+
+import argparse
+import json
+import math
+import os
+import shutil
+import struct
+import subprocess
+import sys
+import tarfile
+import tempfile
+import time
+from collections import defaultdict
+
+# Refusals of disks that are not about topology, by words of the message: zero-area
+# triangles that cannot be repaired, and test fixtures of a handful of vertices, too small
+# for the curvature fit.
+ACCEPTED_REFUSALS = ("zero-area", "too few for")
+
+
+# ---------------------------------------------------------------------------------------
+# Minimal readers, for the topology only.
+
+def read_off(data):
+    tokens = []
+    for line in data.decode("latin-1").splitlines():
+        line = line.split("#", 1)[0]
+        tokens.append(line.split())
+    words = [t for line in tokens for t in line]
+    if not words:
+        raise ValueError("empty")
+    head = words[0]
+    if not head.endswith("OFF") or "ST" in head or head.startswith("n"):
+        raise ValueError("unsupported OFF variant " + head)
+    # Re-walk by lines: header counts, then one line per vertex and per face.
+    lines = [line for line in tokens if line]
+    first = lines[0][1:]
+    rest = lines[1:]
+    if len(first) < 2:
+        first, rest = rest[0], rest[1:]
+    nv, nf = int(first[0]), int(first[1])
+    points = [tuple(float(x) for x in rest[i][:3]) for i in range(nv)]
+    faces = []
+    for i in range(nf):
+        line = rest[nv + i]
+        n = int(float(line[0]))
+        faces.append([int(float(x)) for x in line[1:1 + n]])
+    return points, faces
+
+
+def read_obj(data):
+    points, faces = [], []
+    for line in data.decode("latin-1").splitlines():
+        w = line.split()
+        if not w:
+            continue
+        if w[0] == "v":
+            points.append(tuple(float(x) for x in w[1:4]))
+        elif w[0] == "f":
+            face = []
+            for x in w[1:]:
+                i = int(x.split("/")[0])
+                face.append(i - 1 if i > 0 else len(points) + i)
+            faces.append(face)
+    return points, faces
+
+
+PLY_TYPES = {"char": "b", "int8": "b", "uchar": "B", "uint8": "B", "short": "h", "int16": "h",
+             "ushort": "H", "uint16": "H", "int": "i", "int32": "i", "uint": "I", "uint32": "I",
+             "float": "f", "float32": "f", "double": "d", "float64": "d"}
+
+
+def read_ply(data):
+    end = data.index(b"end_header")
+    end = data.index(b"\n", end) + 1
+    header = data[:end].decode("latin-1").splitlines()
+    fmt = header[1].split()[1]
+    elements = []
+    for line in header[2:]:
+        w = line.split()
+        if not w:
+            continue
+        if w[0] == "element":
+            elements.append((w[1], int(w[2]), []))
+        elif w[0] == "property":
+            elements[-1][2].append(w[1:])
+    points, faces = [], []
+    body = data[end:]
+    if fmt == "ascii":
+        words = body.split()
+        pos = 0
+        for name, count, props in elements:
+            for _ in range(count):
+                values = {}
+                for p in props:
+                    if p[0] == "list":
+                        n = int(words[pos]); pos += 1
+                        values[p[3]] = [int(x) for x in words[pos:pos + n]]; pos += n
+                    else:
+                        values[p[1]] = float(words[pos]); pos += 1
+                if name in ("vertex", "vertices"):
+                    points.append((values["x"], values["y"], values["z"]))
+                elif name in ("face", "faces"):
+                    faces.append(values.get("vertex_indices", values.get("vertex_index")))
+    else:
+        e = "<" if fmt == "binary_little_endian" else ">"
+        pos = 0
+        for name, count, props in elements:
+            for _ in range(count):
+                values = {}
+                for p in props:
+                    if p[0] == "list":
+                        st, vt = e + PLY_TYPES[p[1]], e + PLY_TYPES[p[2]]
+                        (n,) = struct.unpack_from(st, body, pos); pos += struct.calcsize(st)
+                        values[p[3]] = list(struct.unpack_from(e + PLY_TYPES[p[2]] * n, body, pos))
+                        pos += struct.calcsize(vt) * n
+                    else:
+                        t = e + PLY_TYPES[p[0]]
+                        (values[p[1]],) = struct.unpack_from(t, body, pos); pos += struct.calcsize(t)
+                if name in ("vertex", "vertices"):
+                    points.append((values["x"], values["y"], values["z"]))
+                elif name in ("face", "faces"):
+                    faces.append(values.get("vertex_indices", values.get("vertex_index")))
+    return points, faces
+
+
+def topology(path):
+    """('disk' or why the mesh is not a disk, file vertices, file faces)."""
+    verdict, points, faces = topology_of_file(path)
+    return verdict, len(points), len(faces)
+
+
+def topology_of_file(path):
+    data = open(path, "rb").read()
+    ext = path.rsplit(".", 1)[-1].lower()
+    try:
+        points, faces = {"off": read_off, "obj": read_obj, "ply": read_ply}[ext](data)
+    except Exception as e:  # a file these minimal readers cannot take
+        return "unreadable here (%s)" % type(e).__name__, [], []
+    if not points or not faces:
+        return "no faces", points, faces
+    if any(not all(math.isfinite(c) for c in p) for p in points):
+        return "non-finite", points, faces
+    if any(v < 0 or v >= len(points) for f in faces for v in f):
+        return "bad index", points, faces
+    first = {}
+    rep = [first.setdefault(p, i) for i, p in enumerate(points)]
+    soup = []
+    for f in faces:
+        g = []
+        for v in f:
+            r = rep[v]
+            if not g or g[-1] != r:
+                g.append(r)
+        while len(g) > 1 and g[0] == g[-1]:
+            g.pop()
+        if len(g) >= 3:
+            soup.append(g)
+    used = {v for f in soup for v in f}
+    if len(used) != len(set(rep)):
+        return "unreferenced vertices", points, faces
+    edge_faces = defaultdict(list)
+    for i, f in enumerate(soup):
+        if len(set(f)) != len(f):
+            return "self-touching face", points, faces
+        for k in range(len(f)):
+            a, b = f[k], f[(k + 1) % len(f)]
+            edge_faces[(min(a, b), max(a, b))].append(i)
+    if any(len(x) > 2 for x in edge_faces.values()):
+        return "non-manifold edge", points, faces
+    # Vertex fans: the link of each vertex must be connected.
+    links = defaultdict(list)
+    for f in soup:
+        for k in range(len(f)):
+            links[f[k]].append((f[k - 1], f[(k + 1) % len(f)]))
+    for v, corners in links.items():
+        parent = {}
+
+        def find(x):
+            while parent.setdefault(x, x) != x:
+                x = parent[x]
+            return x
+        for a, b in corners:
+            parent[find(a)] = find(b)
+        if len({find(x) for c in corners for x in c}) > 1:
+            return "non-manifold vertex", points, faces
+    # Components over faces.
+    parent = list(range(len(soup)))
+
+    def root(x):
+        while parent[x] != x:
+            parent[x] = parent[parent[x]]
+            x = parent[x]
+        return x
+    for fs in edge_faces.values():
+        if len(fs) == 2:
+            parent[root(fs[0])] = root(fs[1])
+    components = len({root(i) for i in range(len(soup))})
+    # Boundary loops: boundary edges form cycles through the boundary vertices.
+    boundary = [e for e, fs in edge_faces.items() if len(fs) == 1]
+    bparent = {}
+
+    def broot(x):
+        while bparent.setdefault(x, x) != x:
+            x = bparent[x]
+        return x
+    for a, b in boundary:
+        bparent[broot(a)] = broot(b)
+    loops = len({broot(a) for e in boundary for a in e})
+    chi = len(used) - len(edge_faces) + len(soup)
+    if components != 1:
+        return "%d components" % components, points, faces
+    if loops != 1 or chi != 1:
+        return "%d boundary loops, Euler characteristic %d" % (loops, chi), points, faces
+    return "disk", points, faces
+
+
+# ---------------------------------------------------------------------------------------
+# Output checks.
+
+def finite_numbers(line):
+    out = []
+    for w in line.split():
+        v = float(w)
+        if not math.isfinite(v):
+            raise ValueError("non-finite number")
+        out.append(v)
+    return out
+
+
+def check_outputs(out, file_vertices):
+    """Checks every output file qiso wrote; returns (problems, stages, report)."""
+    problems = []
+    try:
+        report = json.load(open(os.path.join(out, "report.json")))
+    except Exception as e:
+        return ["report.json: %s" % e], [], {}
+    stages = report.get("stages_run", [])
+    expected_files = {"curvature": ["curvature.ply"], "layout": ["layout.obj"], "remesh": ["quads.obj"],
+                      "optimize": ["s_isothermic.obj"]}
+    for stage in stages:
+        for name in expected_files.get(stage, []):
+            if not os.path.exists(os.path.join(out, name)):
+                problems.append("%s missing after the %s stage" % (name, stage))
+    try:
+        path = os.path.join(out, "curvature.ply")
+        if os.path.exists(path):
+            lines = open(path).read().splitlines()
+            end = lines.index("end_header")
+            count = [int(l.split()[2]) for l in lines[:end] if l.startswith("element vertex")][0]
+            rows = [finite_numbers(l) for l in lines[end + 1:end + 1 + count]]
+            if count != file_vertices or len(rows) != count or any(len(r) < 8 for r in rows):
+                problems.append("curvature.ply: %d rows for %d file vertices" % (len(rows), file_vertices))
+        for name in ("layout.obj", "quads.obj", "s_isothermic.obj"):
+            path = os.path.join(out, name)
+            if not os.path.exists(path):
+                continue
+            v = f = 0
+            for line in open(path):
+                w = line.split()
+                if not w:
+                    continue
+                if w[0] in ("v", "vt"):
+                    finite_numbers(" ".join(w[1:]))
+                    v += w[0] == "v"
+                elif w[0] == "f":
+                    f += 1
+                    for x in w[1:]:
+                        if int(x.split("/")[0]) < 1 or int(x.split("/")[0]) > v:
+                            raise ValueError("%s: bad face index" % name)
+            if v == 0 or f == 0:
+                problems.append("%s: %d vertices, %d faces" % (name, v, f))
+        path = os.path.join(out, "incircles.csv")
+        if os.path.exists(path):
+            for line in open(path).read().splitlines()[1:]:
+                finite_numbers(line.replace(",", " "))
+    except Exception as e:
+        problems.append(str(e))
+    return problems, stages, report
+
+
+# The issue's bar: on the inner quads the S-isothermic residuals after optimisation are at
+# most this (relative to the mean edge length, as report.json gives them).
+RESIDUAL_LIMIT = 1e-4
+
+
+def residual_check(report, stages):
+    """(problems, figures) for the optimised mesh's inner-quad residuals."""
+    if "optimize" not in stages:
+        return [], ""
+    after = report.get("s_isothermic", {}).get("residuals_after")
+    if not isinstance(after, dict):
+        return ["report.json has no s_isothermic.residuals_after"], ""
+    problems, figures = [], []
+    for name in ("planarity", "incircle", "touch"):
+        entry = after.get(name, {})
+        value = entry.get("max")
+        if not isinstance(value, (int, float)):
+            problems.append("no %s residual in report.json" % name)
+            continue
+        figures.append("%s %.1e" % (name, value))
+        if not value <= RESIDUAL_LIMIT:
+            problems.append("%s residual %.2g > %g" % (name, value, RESIDUAL_LIMIT))
+    quads = report.get("s_isothermic", {}).get("inner_quads")
+    return problems, ("inner quads %s: " % quads if quads is not None else "") + ", ".join(figures)
+
+
+# ---------------------------------------------------------------------------------------
+
+def main():
+    here = os.path.dirname(os.path.abspath(__file__))
+    root = os.path.dirname(here)
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--qiso", default=os.path.join(root, "build", "src", "qiso"))
+    parser.add_argument("--shared-data", default=os.path.join(os.path.dirname(root), "shared", "data"))
+    parser.add_argument("--cgal-data", default="/usr/share/doc/libcgal-dev/data.tar.gz")
+    parser.add_argument("--timeout", type=float, default=600, help="seconds per mesh")
+    parser.add_argument("--budget", type=float, default=2400, help="seconds for the whole sweep")
+    parser.add_argument("--only", default="", help="comma-separated file names to run")
+    args = parser.parse_args()
+    args.qiso = os.path.abspath(args.qiso)
+    if not os.access(args.qiso, os.X_OK):
+        sys.exit("sweep: no qiso binary at %s (build it first)" % args.qiso)
+
+    work = tempfile.mkdtemp(prefix="qiso-sweep-")
+    meshes = []
+    if os.path.isdir(args.shared_data):
+        meshes += [("shared", os.path.join(args.shared_data, n)) for n in sorted(os.listdir(args.shared_data))
+                   if n.lower().rsplit(".", 1)[-1] in ("off", "obj", "ply")]
+    else:
+        print("sweep: no shared data at %s; sweeping CGAL's data set only" % args.shared_data)
+    if os.path.exists(args.cgal_data):
+        with tarfile.open(args.cgal_data) as tar:
+            members = [m for m in tar.getmembers() if m.isfile() and m.name.startswith("data/meshes/") and
+                       m.name.lower().rsplit(".", 1)[-1] in ("off", "obj", "ply")]
+            tar.extractall(work, members=members)
+        meshes += [("cgal", os.path.join(work, m.name)) for m in sorted(members, key=lambda m: m.name)]
+    else:
+        sys.exit("sweep: CGAL's data set %s is missing (Debian package libcgal-demo)" % args.cgal_data)
+    if args.only:
+        wanted = set(args.only.split(","))
+        meshes = [m for m in meshes if os.path.basename(m[1]) in wanted]
+
+    classified = [(source, path) + topology(path) for source, path in meshes]
+    # Disks first, so that the time budget goes to them.
+    classified.sort(key=lambda m: (m[2] != "disk", m[0] != "shared", m[1]))
+    start = time.time()
+    passed = failed = 0
+    rows = []
+    print("%-34s %-6s %6s %7s %-40s %7s  %s" % ("mesh", "set", "verts", "faces", "topology", "seconds", "result"))
+    for source, path, topo, file_vertices, file_faces in classified:
+        name = os.path.basename(path)
+        out = os.path.join(work, "out")
+        shutil.rmtree(out, ignore_errors=True)
+        if time.time() - start > args.budget:
+            print("%-34s %-6s %s" % (name, source, "FAILED: sweep time budget exhausted"))
+            failed += 1
+            continue
+        t0 = time.time()
+        try:
+            run = subprocess.run([args.qiso, path, "-o", out, "--quiet"], capture_output=True, text=True,
+                                 errors="replace", timeout=args.timeout, cwd=work)
+            rc, err = run.returncode, run.stderr
+        except subprocess.TimeoutExpired:
+            rc, err = None, "timed out after %g s" % args.timeout
+        seconds = time.time() - t0
+        leftovers = [n for n in os.listdir(work) if "qiso-staging" in n]
+        report, problems, stages = {}, [], []
+        figures = ""
+        if rc == 0:
+            problems, stages, report = check_outputs(out, file_vertices)
+            residual_problems, figures = residual_check(report, stages)
+            problems += residual_problems
+        if leftovers:
+            problems.append("staging directory left behind")
+        if rc is None:
+            verdict = "FAILED: " + err
+        elif rc < 0 or rc > 2:
+            verdict = "FAILED: exit %d (crash) %s" % (rc, err.strip()[-200:])
+        elif rc == 0 and topo != "disk":
+            verdict = "FAILED: accepted a mesh that is not a disk (%s)" % topo
+        elif rc == 0 and problems:
+            verdict = "FAILED: " + "; ".join(problems)
+        elif rc == 0:
+            verdict = "ok: " + ",".join(stages) + ("; " + figures if figures else "")
+        elif err.count("\n") != 1 or not err.startswith("qiso: error: ") or os.path.exists(out):
+            verdict = "FAILED: refusal is not one clean line: %r" % err[:200]
+        elif topo == "disk" and not any(w in err for w in ACCEPTED_REFUSALS):
+            verdict = "FAILED: refused a disk: " + err.strip()[13:].replace(path, name)
+        else:
+            verdict = "refused: " + err.strip()[13:].replace("'" + path + "'", "").lstrip(": ")[:100]
+        ok = not verdict.startswith("FAILED")
+        passed += ok
+        failed += not ok
+        print("%-34s %-6s %6s %7s %-40s %7.1f  %s" % (name[:34], source, file_vertices, file_faces,
+                                                     topo[:40], seconds, verdict), flush=True)
+    shutil.rmtree(work, ignore_errors=True)
+    print("sweep took %.0f s" % (time.time() - start))
+    print("sweep: %d passed, %d failed" % (passed, failed))
+    sys.exit(1 if failed else 0)
+
+
+if __name__ == "__main__":
+    main()

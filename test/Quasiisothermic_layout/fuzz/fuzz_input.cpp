@@ -1,0 +1,149 @@
+// Copyright (c) 2026 The Quasiisothermic_layout authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// libFuzzer target: qiso's reader and input checks, then the first pipeline stages.
+//
+// The first byte of an input selects the format (0: OFF, 1: OBJ, 2: PLY, modulo 3); the
+// rest is the file's content. An input is fine when it is refused with an Input_error; an
+// accepted input must be the checked disk qiso promises (triangulated, valid, one boundary
+// loop, Euler characteristic 1, finite coordinates, no zero-area triangle, a consistent
+// file-to-mesh vertex map). Accepted meshes then go through the stages this build of qiso
+// has, up to QISO_FUZZ_LAST_STAGE; a stage may refuse with a std::runtime_error (qiso's
+// one-line errors), while any other exception, a sanitizer report, a crash or a timeout
+// is a finding.
+
+#include "../../../src/qiso/pipeline.h"
+#if QISO_FUZZ_STAGES
+#include "../../../src/qiso/stages.h"
+#endif
+
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/bounding_box.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#ifndef QISO_FUZZ_LAST_STAGE
+#define QISO_FUZZ_LAST_STAGE 0 // curvature
+#endif
+#ifndef QISO_FUZZ_MAX_STAGE_VERTICES
+#define QISO_FUZZ_MAX_STAGE_VERTICES 2000
+#endif
+
+namespace {
+
+[[noreturn]] void finding(const char* what)
+{
+  std::fprintf(stderr, "qiso_fuzz_input: accepted input violates: %s\n", what);
+  std::abort();
+}
+
+void check_accepted(const qiso::Input_mesh& input)
+{
+  const qiso::Mesh& m = input.mesh;
+  if(!m.is_valid(false)) finding("valid halfedge structure");
+  if(!CGAL::is_triangle_mesh(m)) finding("triangulated");
+  if(m.has_garbage()) finding("no garbage");
+  std::size_t loops = 0;
+  std::vector<char> seen(m.number_of_halfedges(), 0);
+  for(auto h : halfedges(m))
+  {
+    if(!m.is_border(h) || seen[h]) continue;
+    ++loops;
+    for(auto g : CGAL::halfedges_around_face(h, m)) seen[g] = 1;
+  }
+  if(loops != 1) finding("one boundary loop");
+  const long long chi = (long long)m.number_of_vertices() - (long long)m.number_of_edges() + (long long)m.number_of_faces();
+  if(chi != 1) finding("Euler characteristic 1");
+  for(auto v : vertices(m))
+  {
+    const auto& p = m.point(v);
+    if(!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) finding("finite coordinates");
+    if(m.is_isolated(v)) finding("no isolated vertex");
+  }
+  for(auto f : faces(m))
+  {
+    auto h = m.halfedge(f);
+    if(CGAL::collinear(m.point(m.source(h)), m.point(m.target(h)), m.point(m.target(m.next(h)))))
+      finding("no zero-area triangle");
+  }
+  if(input.mesh_vertex_of_file_vertex.size() != input.file_vertices) finding("a mesh vertex per file vertex");
+  if(input.file_vertex_of_mesh_vertex.size() != m.number_of_vertices()) finding("a file vertex per mesh vertex");
+  for(std::size_t i = 0; i < input.file_vertices; ++i)
+  {
+    const std::size_t v = input.mesh_vertex_of_file_vertex[i];
+    if(v >= m.number_of_vertices()) finding("mesh vertex index in range");
+    if(input.file_vertex_of_mesh_vertex[v] > i) finding("representative is the first duplicate");
+  }
+}
+
+#if QISO_FUZZ_STAGES
+// What qiso's main does between reading and the first stage.
+void describe(qiso::Pipeline& p)
+{
+  const qiso::Mesh& m = p.input.mesh;
+  double length = 0;
+  for(auto e : edges(m)) length += CGAL::Polygon_mesh_processing::edge_length(e, m);
+  p.mean_edge_length = length / double(m.number_of_edges());
+  const auto box = CGAL::bbox_3(m.points().begin(), m.points().end());
+  p.bbox_diagonal = std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
+                              CGAL::square(box.zmax() - box.zmin()));
+}
+
+void run_stages(qiso::Input_mesh&& input)
+{
+  static const std::filesystem::path work = [] {
+    std::string pattern = (std::filesystem::temp_directory_path() / "qiso-fuzz-XXXXXX").string();
+    if(!::mkdtemp(pattern.data())) std::abort();
+    return std::filesystem::path(pattern);
+  }();
+  qiso::Pipeline p;
+  p.options.quiet = true;
+  p.options.threads = 1;
+  p.options.last_stage = qiso::Stage(QISO_FUZZ_LAST_STAGE);
+  p.progress = qiso::Progress(true);
+  p.input = std::move(input);
+  describe(p);
+  qiso::Output_files out(work / "out");
+  for(int s = 0; s <= QISO_FUZZ_LAST_STAGE; ++s)
+  {
+    qiso::Stage_function stage = qiso::stage_function(qiso::Stage(s));
+    if(!stage) continue; // not in this build
+    try
+    {
+      stage(p, out);
+    }
+    catch(const std::runtime_error&)
+    {
+      return; // a refusal with a message, as qiso reports it
+    }
+  }
+}
+#endif
+
+} // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
+{
+  if(size < 1) return 0;
+  static const char* const formats[] = {"off", "obj", "ply"};
+  const std::string format = formats[data[0] % 3];
+  const std::string content(reinterpret_cast<const char*>(data + 1), size - 1);
+  qiso::Input_mesh input;
+  try
+  {
+    input = qiso::parse_input_mesh(content, format, "fuzz." + format);
+  }
+  catch(const qiso::Input_error&)
+  {
+    return 0;
+  }
+  check_accepted(input);
+#if QISO_FUZZ_STAGES
+  if(input.mesh.number_of_vertices() <= QISO_FUZZ_MAX_STAGE_VERTICES) run_stages(std::move(input));
+#endif
+  return 0;
+}
