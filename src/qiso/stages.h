@@ -7,6 +7,10 @@
 #define QISO_STAGES_H
 
 #include "pipeline.h"
+#include "stage_curvature.h"
+#include "stage_layout.h"
+#include "stage_remesh.h"
+#include "stage_optimize.h"
 
 namespace qiso {
 
@@ -17,10 +21,10 @@ inline Stage_function stage_function(Stage stage)
 {
   switch(stage)
   {
-  case Stage::curvature: return nullptr;
-  case Stage::layout: return nullptr;
-  case Stage::remesh: return nullptr;
-  case Stage::optimize: return nullptr;
+  case Stage::curvature: return run_curvature_stage;
+  case Stage::layout: return run_layout_stage;
+  case Stage::remesh: return run_remesh_stage;
+  case Stage::optimize: return run_optimize_stage;
   }
   return nullptr;
 }

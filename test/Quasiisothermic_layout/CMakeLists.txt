@@ -26,6 +26,12 @@ if(QISO_BUILD_TESTS)
   endfunction()
 
   qiso_add_test(test_reference_surfaces test_reference_surfaces.cpp)
+  qiso_add_test(test_curvature test_curvature.cpp)
+  qiso_add_test(test_cli test_cli.cpp)
+  qiso_add_test(test_cones test_cones.cpp)
+  qiso_add_test(test_conformal test_conformal.cpp)
+  qiso_add_test(test_remesh test_remesh.cpp)
+  qiso_add_test(test_s_isothermic test_s_isothermic.cpp)
 endif()
 
 if(QISO_BUILD_BENCHMARK)

@@ -10,6 +10,11 @@
 #include "benchmark_support.h"
 
 // Sections, each registering itself.
+#include "bench_curvature.h"
+#include "bench_conformal.h"
+#include "bench_cones.h"
+#include "bench_remesh.h"
+#include "bench_s_isothermic.h"
 
 #include <algorithm>
 #include <cstdlib>

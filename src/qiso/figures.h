@@ -1,0 +1,251 @@
+// Copyright (c) 2026 The Quasiisothermic_layout authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// The pictures qiso writes into OUTDIR: layout.svg and modulus.svg after the layout stage,
+// s_isothermic.svg and convergence.svg after the optimize stage. They gather plain data
+// from the pipeline's meshes and property maps and draw it with svg.h.
+
+#ifndef QISO_FIGURES_H
+#define QISO_FIGURES_H
+
+#include "pipeline.h"
+#include "svg.h"
+
+#include <CGAL/Quasiisothermic_layout/modulus.h>
+#include <CGAL/Quasiisothermic_layout/optimize_s_isothermic.h>
+
+#include <CGAL/boost/graph/iterator.h>
+
+#include <boost/property_map/property_map.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace qiso {
+
+namespace internal {
+
+inline svg::Vec3 to_vec3(const Point_3& p) { return svg::Vec3(p.x(), p.y(), p.z()); }
+inline svg::Vec2 to_vec2(const Kernel::Point_2& p) { return svg::Vec2(p.x(), p.y()); }
+
+inline std::string file_name(const std::string& path) { return std::filesystem::path(path).filename().string(); }
+
+inline std::string format(const char* pattern, double x)
+{
+  char s[64];
+  std::snprintf(s, sizeof s, pattern, x);
+  return s;
+}
+
+/// The default view of the input surface, shared by the modulus and the panels figures.
+inline svg::View input_view(const Mesh& mesh)
+{
+  std::vector<std::vector<svg::Vec3>> faces;
+  std::vector<svg::Vec3> points, boundary;
+  for(Mesh::Face_index f : mesh.faces())
+  {
+    std::vector<svg::Vec3> polygon;
+    for(Mesh::Vertex_index v : vertices_around_face(mesh.halfedge(f), mesh)) polygon.push_back(to_vec3(mesh.point(v)));
+    faces.push_back(std::move(polygon));
+  }
+  for(Mesh::Vertex_index v : mesh.vertices())
+  {
+    points.push_back(to_vec3(mesh.point(v)));
+    if(mesh.is_border(v, false)) boundary.push_back(points.back());
+  }
+  return svg::default_view(faces, points, boundary);
+}
+
+} // namespace internal
+
+/// Writes layout.svg (the parameter domain with the integer grid, the faint triangles, the
+/// boundary, the cuts and the cones) and modulus.svg (the histogram of the modulus Q and
+/// Q per edge on the mesh) from the maps "h:uv", "e:seam" and "e:alpha" and p.cones.
+inline void write_layout_figures(Pipeline& p, Output_files& out)
+{
+  namespace QL = CGAL::Quasiisothermic_layout;
+  const Mesh& mesh = p.input.mesh;
+  const auto [uv, have_uv] = mesh.property_map<Mesh::Halfedge_index, Kernel::Point_2>("h:uv");
+  const auto [alpha, have_alpha] = mesh.property_map<Mesh::Edge_index, double>("e:alpha");
+  if(!have_uv || !have_alpha) throw std::runtime_error("the layout figures need 'h:uv' and 'e:alpha'");
+  const auto [seam, have_seam] = mesh.property_map<Mesh::Edge_index, bool>("e:seam");
+  auto is_cut = [&](Mesh::Edge_index e) { return mesh.is_border(e) || (have_seam && seam[e]); };
+  const std::string name = internal::file_name(p.input.path);
+
+  // The parameter domain.
+  svg::Layout_figure layout;
+  double uv_area = 0, surface_area = 0;
+  for(Mesh::Face_index f : mesh.faces())
+  {
+    const Mesh::Halfedge_index h0 = mesh.halfedge(f), h1 = mesh.next(h0), h2 = mesh.next(h1);
+    const std::array<svg::Vec2, 3> t{internal::to_vec2(uv[h0]), internal::to_vec2(uv[h1]), internal::to_vec2(uv[h2])};
+    const double a = 0.5 * ((t[1] - t[0]).x() * (t[2] - t[0]).y() - (t[1] - t[0]).y() * (t[2] - t[0]).x());
+    uv_area += std::abs(a);
+    surface_area += std::sqrt(CGAL::squared_area(mesh.point(mesh.target(h0)), mesh.point(mesh.target(h1)),
+                                                 mesh.point(mesh.target(h2))));
+    layout.triangles.push_back(t);
+    layout.flipped.push_back(!(a > 0));
+  }
+  for(Mesh::Edge_index e : mesh.edges())
+  {
+    if(!is_cut(e)) continue;
+    for(Mesh::Halfedge_index h : {mesh.halfedge(e), mesh.opposite(mesh.halfedge(e))})
+    {
+      if(mesh.is_border(h)) continue;
+      const std::array<svg::Vec2, 2> segment{internal::to_vec2(uv[mesh.prev(h)]), internal::to_vec2(uv[h])};
+      (mesh.is_border(e) ? layout.boundary : layout.seams).push_back(segment);
+    }
+  }
+  // The loops around the cut disk: from a cut halfedge, the next one turns around its target.
+  {
+    std::vector<char> visited(mesh.number_of_halfedges() + mesh.number_of_removed_halfedges(), 0);
+    for(Mesh::Halfedge_index h0 : mesh.halfedges())
+    {
+      if(mesh.is_border(h0) || !is_cut(mesh.edge(h0)) || visited[std::size_t(h0)]) continue;
+      std::vector<svg::Vec2> loop;
+      Mesh::Halfedge_index h = h0;
+      while(!visited[std::size_t(h)])
+      {
+        visited[std::size_t(h)] = 1;
+        loop.push_back(internal::to_vec2(uv[h]));
+        Mesh::Halfedge_index g = mesh.next(h);
+        std::size_t guard = 0;
+        while(!is_cut(mesh.edge(g)) && guard++ < mesh.number_of_halfedges()) g = mesh.next(mesh.opposite(g));
+        h = g;
+      }
+      layout.domain.push_back(std::move(loop));
+    }
+  }
+  for(const auto& cone : p.cones)
+  {
+    std::vector<svg::Vec2> copies;
+    for(Mesh::Halfedge_index h : halfedges_around_target(mesh.halfedge(cone.vertex), mesh))
+    {
+      if(mesh.is_border(h)) continue;
+      const svg::Vec2 q = internal::to_vec2(uv[h]);
+      bool known = false;
+      for(const svg::Vec2& c : copies) known = known || (c - q).norm() < 1e-6 * std::max(1.0, q.norm());
+      if(!known) copies.push_back(q);
+    }
+    for(const svg::Vec2& q : copies) layout.cones.emplace_back(q, cone.curvature_over_pi);
+  }
+  const double spacing = uv_area > 0 ? std::sqrt(surface_area / uv_area) : 0;
+  std::size_t flipped = 0;
+  for(char f : layout.flipped) flipped += f ? 1 : 0;
+  layout.title = "Parameter domain of " + name;
+  layout.subtitle = std::to_string(mesh.number_of_faces()) + " triangles, " + std::to_string(p.cones.size()) +
+                    (p.cones.size() == 1 ? " cone, " : " cones, ") + internal::format("%.0f", uv_area) +
+                    " grid cells of side " + internal::format("%.4g", spacing) + " (" +
+                    internal::format("%.3g", p.mean_edge_length > 0 ? spacing / p.mean_edge_length : 0) +
+                    " mean edge lengths)" + (flipped ? ", " + std::to_string(flipped) + " flipped triangles" : "");
+  out.write("layout.svg", [&](std::ostream& os) { svg::write_layout_svg(os, layout); });
+
+  // The modulus.
+  std::vector<double> q(mesh.number_of_edges() + mesh.number_of_removed_edges(), 0.0);
+  const QL::Modulus_statistics stats =
+    QL::compute_modulus(mesh, alpha, uv, boost::make_iterator_property_map(q.begin(), get(boost::edge_index, mesh)));
+  svg::Modulus_figure modulus;
+  std::vector<long> face_position(mesh.number_of_faces() + mesh.number_of_removed_faces(), -1);
+  for(Mesh::Face_index f : mesh.faces())
+  {
+    face_position[std::size_t(f)] = long(modulus.faces.size());
+    std::vector<svg::Vec3> polygon;
+    for(Mesh::Vertex_index v : vertices_around_face(mesh.halfedge(f), mesh)) polygon.push_back(internal::to_vec3(mesh.point(v)));
+    modulus.faces.push_back(std::move(polygon));
+  }
+  for(Mesh::Edge_index e : mesh.edges())
+  {
+    modulus.modulus.push_back(q[std::size_t(e)]);
+    modulus.edges.push_back({internal::to_vec3(mesh.point(mesh.vertex(e, 0))), internal::to_vec3(mesh.point(mesh.vertex(e, 1)))});
+    modulus.boundary_edge.push_back(mesh.is_border(e));
+    std::array<long, 2> sides{-1, -1};
+    for(int k = 0; k < 2; ++k)
+    {
+      const Mesh::Halfedge_index h = mesh.halfedge(e, unsigned(k));
+      if(!mesh.is_border(h)) sides[std::size_t(k)] = face_position[std::size_t(mesh.face(h))];
+    }
+    modulus.edge_faces.push_back(sides);
+  }
+  std::vector<char> on_loop(mesh.number_of_halfedges() + mesh.number_of_removed_halfedges(), 0);
+  for(Mesh::Halfedge_index h0 : mesh.halfedges())
+  {
+    if(!mesh.is_border(h0) || on_loop[std::size_t(h0)]) continue;
+    std::vector<svg::Vec3> loop;
+    for(Mesh::Halfedge_index h : halfedges_around_face(h0, mesh))
+    {
+      on_loop[std::size_t(h)] = 1;
+      loop.push_back(internal::to_vec3(mesh.point(mesh.target(h))));
+    }
+    modulus.boundary_loops.push_back(std::move(loop));
+  }
+  modulus.view = internal::input_view(mesh);
+  modulus.mean = stats.mean;
+  modulus.max = stats.max;
+  modulus.stddev = stats.standard_deviation;
+  modulus.title = "Quasiisothermic modulus Q of " + name;
+  modulus.subtitle = "angle between each edge's image and the image of the curvature lines (paper eq. 2): mean " +
+                     internal::format("%.4f", stats.mean) + " rad, max " + internal::format("%.3f", stats.max) +
+                     " rad, \u03c3 " + internal::format("%.4f", stats.standard_deviation) + " rad";
+  out.write("modulus.svg", [&](std::ostream& os) { svg::write_modulus_svg(os, modulus); });
+}
+
+/// Writes s_isothermic.svg (the optimised panels, shaded, with their incircles) and
+/// convergence.svg (the energies per iteration) for the optimize stage's result
+/// p.s_isothermic, its report and its incircles (face, Face_incircle pairs). The energy of
+/// every term per iteration, which convergence.svg plots, also goes into the report as
+/// "s_isothermic"/"term_energy_history".
+template <class Incircles>
+void write_optimize_figures(Pipeline& p, Output_files& out, const CGAL::Quasiisothermic_layout::S_isothermic_report& report,
+                            const Incircles& incircles)
+{
+  const Mesh& m = p.s_isothermic;
+  const std::string name = internal::file_name(p.input.path);
+
+  svg::Panels_figure panels;
+  std::vector<std::size_t> position(m.number_of_faces() + m.number_of_removed_faces(), 0);
+  for(Mesh::Face_index f : m.faces())
+  {
+    position[std::size_t(f)] = panels.faces.size();
+    std::vector<svg::Vec3> polygon;
+    for(Mesh::Vertex_index v : vertices_around_face(m.halfedge(f), m)) polygon.push_back(internal::to_vec3(m.point(v)));
+    panels.faces.push_back(std::move(polygon));
+  }
+  for(const auto& [f, c] : incircles)
+    panels.circles.push_back({position[std::size_t(f)], internal::to_vec3(c.center),
+                              svg::Vec3(c.normal.x(), c.normal.y(), c.normal.z()), c.radius});
+  panels.view = internal::input_view(p.input.mesh);
+  panels.title = "S-isothermic mesh of " + name;
+  auto worst = [](const CGAL::Quasiisothermic_layout::S_isothermic_residuals& r) {
+    return std::max({r.planarity.max, r.incircle.max, r.touch.max});
+  };
+  panels.subtitle = std::to_string(report.faces) + " panels (" + std::to_string(report.quads) + " quads), " +
+                    std::to_string(incircles.size()) + " with an incircle; largest residual on inner quads " +
+                    internal::format("%.1e", worst(report.before)) + " \u2192 " +
+                    internal::format("%.1e", worst(report.after)) + "; distance to the input " +
+                    internal::format("%.1e", report.max_distance_after) + " of the diagonal";
+  out.write("s_isothermic.svg", [&](std::ostream& os) { svg::write_panels_svg(os, panels); });
+
+  svg::Convergence_figure convergence;
+  const auto& o = report.optimization;
+  Json& terms = p.report["s_isothermic"]["term_energy_history"];
+  terms = Json::object();
+  for(std::size_t t = 0; t < o.term_energy_history.size() && t < o.term_names.size(); ++t)
+    terms[o.term_names[t]] = o.term_energy_history[t];
+  convergence.series.push_back({"E_S = planarity + incircle + touch", o.constraint_energy_history, true, false, ""});
+  convergence.series.push_back({"E, with the fading soft terms", o.energy_history, false, true, ""});
+  for(std::size_t t = 0; t < o.term_energy_history.size(); ++t)
+    convergence.series.push_back({t < o.term_names.size() ? o.term_names[t] : "term " + std::to_string(t),
+                                  o.term_energy_history[t], false, false, t == 0 ? "each term, unweighted:" : ""});
+  convergence.title = "S-isothermic optimisation of " + name + ": energy per iteration";
+  convergence.subtitle = o.method + ", " + std::to_string(o.iterations) + " iterations, " + o.stop_reason + ", " +
+                         internal::format("%.2f", o.seconds) + " s";
+  out.write("convergence.svg", [&](std::ostream& os) { svg::write_convergence_svg(os, convergence); });
+}
+
+} // namespace qiso
+
+#endif // QISO_FIGURES_H
