@@ -53,12 +53,14 @@ if(QISO_WITH_CHOLMOD)
   endif()
 endif()
 
+if(QISO_BUILD_TESTS)
+  enable_testing() # before the examples, which register themselves as tests
+endif()
 add_subdirectory(src)
 if(QISO_BUILD_EXAMPLES)
   add_subdirectory(examples/Quasiisothermic_layout)
 endif()
 if(QISO_BUILD_TESTS OR QISO_BUILD_BENCHMARK)
-  enable_testing()
   add_subdirectory(test/Quasiisothermic_layout)
 endif()
 
