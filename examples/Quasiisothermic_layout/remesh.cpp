@@ -3,7 +3,8 @@
 //
 // The quad mesh of a roof: principal curvature directions, cones at the singularities of
 // the curvature line field, the quasiisothermic layout made seamless, and the quad mesh
-// along its integer grid lines, trimmed at the border and sewn across the cuts.
+// along its integer grid lines, with straight-edged panels at the border, sewn across the
+// cuts.
 //
 //   remesh [mesh.off [cells]]     (default: the bundled roof, about 1000 cells)
 //
@@ -78,6 +79,9 @@ int main(int argc, char** argv)
     std::cout << "quad mesh: " << report.vertices << " vertices, " << report.edges << " edges, " << report.faces
               << " faces (" << 100 * report.quad_fraction() << "% quads, " << report.trimmed_faces
               << " trimmed at the border) in " << report.seconds << " s\n";
+    std::cout << "straight border panels: " << report.dropped_border_vertices << " input border vertices dropped (at most "
+              << report.max_border_chord_deviation << " grid spacings from the panel edges), "
+              << report.collapsed_border_edges << " short border edges collapsed\n";
     std::cout << "faces by number of sides:";
     for(const auto& kv : report.faces_by_sides) std::cout << ' ' << kv.first << ':' << kv.second;
     std::cout << '\n';

@@ -80,6 +80,7 @@ void record_options(Pipeline& p)
     j["quads"] = o.quads;
   else
     j["spacing"] = o.spacing > 0 ? Json(o.spacing) : Json("default");
+  j["border"] = o.border;
   j["threads"] = o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()));
 }
 

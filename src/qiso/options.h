@@ -47,6 +47,7 @@ struct Options
   std::string cones = "auto";   // auto | none | FILE
   double spacing = 0;           // grid spacing in mean edge lengths; 0: default
   long quads = 0;               // approximate face count; 0: use spacing
+  std::string border = "straight"; // straight | exact: how the remesh closes the border cells
   int threads = 0;              // 0: all cores
   bool quiet = false;
   bool help = false;
@@ -57,7 +58,7 @@ inline const char* usage_text()
 {
   return "usage: qiso [INPUT] [-o OUTDIR] [--stage curvature|layout|remesh|optimize]\n"
          "            [--curvature auto|jet|normal-cycle] [--radius R] [--cones auto|none|FILE]\n"
-         "            [--spacing H | --quads N] [--threads N] [--quiet]\n"
+         "            [--spacing H | --quads N] [--border straight|exact] [--threads N] [--quiet]\n"
          "\n"
          "Curvature-aligned quad layout and S-isothermic optimisation of a triangulated disk.\n"
          "INPUT is an OFF, OBJ or PLY mesh; without it qiso runs on its bundled roof mesh.\n"
@@ -70,6 +71,8 @@ inline const char* usage_text()
          "                        'vertex_index curvature_over_pi'\n"
          "  --spacing H           quad grid spacing in mean input edge lengths\n"
          "  --quads N             approximate number of quads (instead of --spacing)\n"
+         "  --border B            border panels: straight (default; chords between the grid\n"
+         "                        lines' crossings) or exact (following every boundary vertex)\n"
          "  --threads N           worker threads (default: all cores)\n"
          "  --quiet               no progress on stderr\n"
          "  -h, --help            this text\n"
@@ -134,6 +137,12 @@ inline Options parse_options(const std::vector<std::string>& args)
     else if(a == "--cones") o.cones = value();
     else if(a == "--spacing") o.spacing = internal::parse_positive_number(a, value());
     else if(a == "--quads") o.quads = internal::parse_positive_integer(a, value());
+    else if(a == "--border")
+    {
+      o.border = value();
+      if(o.border != "straight" && o.border != "exact")
+        throw Usage_error("unknown border panels '" + o.border + "' (straight or exact)");
+    }
     else if(a == "--threads") o.threads = int(internal::parse_positive_integer(a, value()));
     else if(a == "--quiet" || a == "-q") o.quiet = true;
     else if(!a.empty() && a[0] == '-' && a != "-") throw Usage_error("unknown option '" + a + "'");

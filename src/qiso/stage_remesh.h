@@ -75,6 +75,7 @@ inline void run_remesh_stage(Pipeline& p, Output_files& out)
     }
 
   QL::Quad_extraction_options options;
+  options.border = p.options.border == "exact" ? QL::Border_panels::exact : QL::Border_panels::straight;
   p.quads.clear();
   const auto report = log_scale.second ? QL::extract_quad_mesh(mesh, uv.first, log_scale.first, p.quads, options)
                                        : QL::extract_quad_mesh(mesh, uv.first, p.quads, options);
@@ -133,12 +134,17 @@ inline void run_remesh_stage(Pipeline& p, Output_files& out)
   r["slit_segments"] = report.slit_segments;
   r["snapped_border_vertices"] = report.snapped_border_vertices;
   r["merged_vertices"] = report.merged_vertices;
+  r["border_panels"] = options.border == QL::Border_panels::straight ? "straight" : "exact";
+  r["dropped_border_vertices"] = report.dropped_border_vertices;
+  r["collapsed_border_edges"] = report.collapsed_border_edges;
+  r["removed_border_faces"] = report.removed_border_faces;
+  r["max_border_chord_deviation"] = report.max_border_chord_deviation;
   r["max_uv_rounding"] = report.max_uv_rounding;
   Json cones = Json::array();
   for(const auto& c : report.cones)
   {
     Json j = Json::object();
-    j["vertex"] = std::size_t(c.vertex);
+    j["vertex"] = p.input.file_vertex_of_mesh_vertex.at(std::size_t(c.vertex)); // in file order, as in cones.txt
     j["curvature_over_pi"] = c.curvature_over_pi;
     if(c.is_quad_mesh_vertex) j["quad_mesh_vertex_valence"] = c.valence_or_sides;
     else j["face_sides"] = c.valence_or_sides;

@@ -16,6 +16,7 @@
 
 #include "reference_surfaces.h"
 
+#include "../../src/qiso/stage_layout.h"
 #include "../../src/qiso/stage_remesh.h"
 
 #include <CGAL/Quasiisothermic_layout/Quasiisothermic_parameterization.h>
@@ -39,6 +40,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <numeric>
 #include <random>
@@ -149,6 +151,14 @@ template <class Map>
 void drop(Mesh& m, Map map)
 {
   m.remove_property_map(map);
+}
+
+/// The options that keep the trimmed cells exact: the cell intersected with the surface.
+QL::Quad_extraction_options exact_border()
+{
+  QL::Quad_extraction_options options;
+  options.border = QL::Border_panels::exact;
+  return options;
 }
 
 Vec2 xy(const Mesh& m, vertex_descriptor v) { return Vec2(m.point(v).x(), m.point(v).y()); }
@@ -262,7 +272,8 @@ Vec2 parameters_at(const Mesh& input, const AABB_tree& tree, const Reference_sur
 /// principal direction at their midpoints, in the tangent plane.
 std::pair<double, double> principal_deviation(const Mesh& q, const Mesh& input, const AABB_tree& tree,
                                               const Reference_surfaces::Reference_mesh& ref,
-                                              const Reference_surfaces::Surface& S)
+                                              const Reference_surfaces::Surface& S,
+                                              const std::vector<Vec3>& away_from = {}, double radius = 0)
 {
   std::vector<char> trimmed(q.number_of_faces(), 0);
   for(face_descriptor f : q.faces())
@@ -276,6 +287,7 @@ std::pair<double, double> principal_deviation(const Mesh& q, const Mesh& input, 
     if(q.is_border(e) || trimmed[std::size_t(q.face(h))] || trimmed[std::size_t(q.face(q.opposite(h)))]) continue;
     const Vec3 a = xyz(q.point(q.source(h))), b = xyz(q.point(q.target(h)));
     const Vec3 mid = 0.5 * (a + b);
+    if(std::any_of(away_from.begin(), away_from.end(), [&](const Vec3& c) { return (c - mid).norm() < radius; })) continue;
     const Vec2 st = parameters_at(input, tree, ref, K::Point_3(mid.x(), mid.y(), mid.z()));
     const Reference_surfaces::Principal_frame fr = S.frame(st.x(), st.y());
     const Vec3 chord = b - a;
@@ -659,7 +671,7 @@ TEST(QuadExtraction, ExactCellsOnIrregularMeshesWithPlantedDegeneracies)
     };
     const Uv_map uv = set_uv(m, [&](face_descriptor, vertex_descriptor v) { return to_uv(xy(m, v)); });
     Mesh q;
-    const auto r = QL::extract_quad_mesh(m, uv, q);
+    const auto r = QL::extract_quad_mesh(m, uv, q, exact_border());
     const Mesh_check c = check_mesh(q);
     expect_valid_disk(q, c);
     EXPECT_EQ(r.merged_vertices, 0u);
@@ -678,7 +690,7 @@ TEST(QuadExtraction, GridPointOnBorderVertexAndTangentLines)
     Mesh m = planar_mesh(border, random_points_in_convex(border, 40, 5, 0.02));
     const Uv_map uv = set_uv(m, [&](face_descriptor, vertex_descriptor v) { return xy(m, v); });
     Mesh q;
-    QL::extract_quad_mesh(m, uv, q);
+    QL::extract_quad_mesh(m, uv, q, exact_border());
     expect_valid_disk(q, check_mesh(q));
     expect_exact_cells(m, q, [](const Vec2& p) { return p; });
   }
@@ -697,7 +709,7 @@ TEST(QuadExtraction, RoundOffCoincidencesAtTheBorderAreMerged)
     Mesh m = planar_mesh(border, interior);
     const Uv_map uv = set_uv(m, [&](face_descriptor, vertex_descriptor v) { return xy(m, v); });
     Mesh q;
-    const auto r = QL::extract_quad_mesh(m, uv, q);
+    const auto r = QL::extract_quad_mesh(m, uv, q, exact_border());
     const Mesh_check c = check_mesh(q);
     expect_valid_disk(q, c);
     EXPECT_EQ(r.snapped_border_vertices, 5u);
@@ -714,7 +726,7 @@ TEST(QuadExtraction, RoundOffCoincidencesAtTheBorderAreMerged)
     Mesh m = planar_mesh(border, random_points_in_convex(border, 40, 4, 0.05));
     const Uv_map uv = set_uv(m, [&](face_descriptor, vertex_descriptor v) { return xy(m, v); });
     Mesh q;
-    const auto r = QL::extract_quad_mesh(m, uv, q);
+    const auto r = QL::extract_quad_mesh(m, uv, q, exact_border());
     const Mesh_check c = check_mesh(q);
     expect_valid_disk(q, c);
     EXPECT_GT(r.merged_vertices, 0u);
@@ -734,7 +746,7 @@ TEST(QuadExtraction, BorderAlongAGridLineUpToRoundOff)
   Mesh m = planar_mesh(border, random_points_in_convex({Vec2(0, 0), Vec2(4, 0), Vec2(4, 4), Vec2(0, 4)}, 80, 9, 0.05));
   const Uv_map uv = set_uv(m, [&](face_descriptor, vertex_descriptor v) { return xy(m, v); });
   Mesh q;
-  const auto r = QL::extract_quad_mesh(m, uv, q);
+  const auto r = QL::extract_quad_mesh(m, uv, q, exact_border());
   const Mesh_check c = check_mesh(q);
   expect_valid_disk(q, c);
   EXPECT_EQ(r.snapped_border_vertices, 8u);
@@ -751,6 +763,179 @@ TEST(QuadExtraction, BorderAlongAGridLineUpToRoundOff)
     EXPECT_NEAR(area, 1.0, 1e-12);
   }
   EXPECT_EQ(c.sizes.at(5), 4u);
+  // Straight panels: the midpoints go, the 16 cells are quads.
+  Mesh straight;
+  const auto rs = QL::extract_quad_mesh(m, uv, straight);
+  expect_valid_disk(straight, check_mesh(straight));
+  EXPECT_EQ(straight.number_of_faces(), 16u);
+  EXPECT_EQ(rs.faces_by_sides.at(4), 16u);
+  EXPECT_EQ(rs.dropped_border_vertices, 4u);
+}
+
+/// The distance from `p` to the closed polygon `loop`.
+double distance_to_loop(const Vec2& p, const std::vector<Vec2>& loop)
+{
+  double d = std::numeric_limits<double>::max();
+  for(std::size_t i = 0; i < loop.size(); ++i)
+  {
+    const Vec2 a = loop[i], b = loop[(i + 1) % loop.size()];
+    const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+    d = std::min(d, (a + t * (b - a) - p).norm());
+  }
+  return d;
+}
+
+/// The border loop of a polygon mesh in the z = 0 plane, and the smallest face area.
+std::vector<Vec2> border_loop(const Mesh& q)
+{
+  std::vector<Vec2> loop;
+  for(halfedge_descriptor h : q.halfedges())
+    if(q.is_border(h))
+    {
+      for(halfedge_descriptor g : halfedges_around_face(h, q)) loop.push_back(xy(q, q.target(g)));
+      break;
+    }
+  return loop;
+}
+double smallest_face_area(const Mesh& q)
+{
+  double smallest = std::numeric_limits<double>::max();
+  for(face_descriptor f : q.faces())
+  {
+    double area = 0;
+    for(halfedge_descriptor h : halfedges_around_face(q.halfedge(f), q))
+    {
+      const Vec2 a = xy(q, q.source(h)), b = xy(q, q.target(h));
+      area += 0.5 * (a.x() * b.y() - a.y() * b.x());
+    }
+    smallest = std::min(smallest, area);
+  }
+  return smallest;
+}
+
+TEST(QuadExtraction, StraightBorderPanels)
+{
+  // Planar domains with uv = k R (x,y) + shift, so the grid spacing is 1/k everywhere: a
+  // circle sampled by 512 vertices and a square with 40 collinear vertices per side, turned
+  // against the grid. With straight panels the quad mesh's border is a chain of chords
+  // between grid line crossings within the tolerance of the input border, the corners of the
+  // square stay, and no short border edge or sliver face is left; the exact border has them.
+  const QL::Quad_extraction_options straight;
+  struct Case
+  {
+    std::string name;
+    std::vector<Vec2> border;
+    std::vector<Vec2> corners;
+  };
+  std::vector<Vec2> square = square_border(-1, 1, 40);
+  const std::vector<Case> cases{{"circle", unit_circle(512), {}},
+                                {"square", square, {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1)}}};
+  for(const Case& cs : cases)
+  {
+    Mesh m = planar_mesh(cs.border, random_points_in_convex(cs.border, 1500, 17, 0.01));
+    const double input_area = [&] {
+      double a = 0;
+      for(std::size_t i = 0; i < cs.border.size(); ++i)
+      {
+        const Vec2 p = cs.border[i], q = cs.border[(i + 1) % cs.border.size()];
+        a += 0.5 * (p.x() * q.y() - p.y() * q.x());
+      }
+      return a;
+    }();
+    std::size_t exact_slivers = 0, exact_short = 0;
+    int index = 0;
+    for(const Vec2 shift : {Vec2(0.1, 0.2), Vec2(0.5, 0.5), Vec2(0.3183, 0.2718), Vec2(0.91, 0.07), Vec2(0.0, 0.61)})
+    {
+      SCOPED_TRACE(cs.name + " layout " + std::to_string(index++));
+      const double k = 6.3 + 0.1 * index, angle = 0.3 * index, h = 1 / k;
+      auto to_uv = [&](const Vec2& p) {
+        return Vec2(k * Vec2(std::cos(angle) * p.x() - std::sin(angle) * p.y(), std::sin(angle) * p.x() + std::cos(angle) * p.y()) + shift);
+      };
+      const Uv_map uv = set_uv(m, [&](face_descriptor, vertex_descriptor v) { return to_uv(xy(m, v)); });
+      Mesh q, e;
+      const auto r = QL::extract_quad_mesh(m, uv, q, straight);
+      const auto re = QL::extract_quad_mesh(m, uv, e, exact_border());
+      drop(m, uv);
+      const Mesh_check c = check_mesh(q);
+      expect_valid_disk(q, c);
+      EXPECT_GT(r.dropped_border_vertices, 0u);
+      EXPECT_LE(r.max_border_chord_deviation, straight.border_chord_tolerance);
+      // Faces of at most five sides on the circle (a convex arc through a cell), and six on
+      // the square (a corner besides); interior cells untouched.
+      EXPECT_LE(c.sizes.rbegin()->first, cs.corners.empty() ? 5u : 6u);
+      EXPECT_EQ(r.interior_non_quads, 0u);
+      EXPECT_GE(r.quad_fraction(), re.quad_fraction());
+      EXPECT_LE(r.faces, re.faces);
+      // The border: every quad mesh border vertex on the input border or (a grid point that
+      // took over a short edge) within min_border_edge of it; every input border vertex
+      // within the tolerances of the quad mesh border.
+      const std::vector<Vec2> loop = border_loop(q);
+      std::size_t on_input = 0;
+      for(const Vec2& p : loop)
+      {
+        const double d = distance_to_loop(p, cs.border);
+        EXPECT_LE(d, straight.min_border_edge * h + 1e-12);
+        if(d < 1e-12) ++on_input;
+      }
+      EXPECT_GT(on_input, loop.size() / 2);
+      for(const Vec2& p : cs.border)
+        EXPECT_LE(distance_to_loop(p, loop), std::max(straight.border_chord_tolerance, straight.min_border_edge) * h + 1e-12);
+      // The corners of the square are vertices of the quad mesh, or a grid point within
+      // min_border_edge took them over; nothing else of the input border is left off the grid.
+      for(const Vec2& corner : cs.corners)
+      {
+        double nearest = std::numeric_limits<double>::max();
+        for(const Vec2& p : loop) nearest = std::min(nearest, (p - corner).norm());
+        EXPECT_LE(nearest, straight.min_border_edge * h + 1e-12);
+      }
+      EXPECT_LE(r.boundary_input_vertices, cs.corners.size());
+      // No edge at the border shorter than min_border_edge, no sliver.
+      double shortest = std::numeric_limits<double>::max();
+      for(auto edge : q.edges())
+      {
+        const halfedge_descriptor g = q.halfedge(edge);
+        if(!q.is_border(q.source(g)) && !q.is_border(q.target(g))) continue;
+        shortest = std::min(shortest, (xy(q, q.source(g)) - xy(q, q.target(g))).norm());
+      }
+      EXPECT_GE(shortest, straight.min_border_edge * h * (1 - 1e-9));
+      EXPECT_GE(smallest_face_area(q), 0.02 * h * h);
+      const double exact_smallest = smallest_face_area(e);
+      if(exact_smallest < 0.02 * h * h) ++exact_slivers;
+      double exact_shortest = std::numeric_limits<double>::max();
+      for(auto edge : e.edges())
+      {
+        const halfedge_descriptor g = e.halfedge(edge);
+        if(e.is_border(g) || e.is_border(e.opposite(g)))
+          exact_shortest = std::min(exact_shortest, (xy(e, e.source(g)) - xy(e, e.target(g))).norm());
+      }
+      if(exact_shortest < straight.min_border_edge * h) ++exact_short;
+      // The area changes by at most the tolerances along the border.
+      double area = 0;
+      for(std::size_t i = 0; i < loop.size(); ++i)
+        area += 0.5 * (loop[i].x() * loop[(i + 1) % loop.size()].y() - loop[i].y() * loop[(i + 1) % loop.size()].x());
+      // chords: at most the tolerance times the perimeter; a collapse: at most
+      // min_border_edge times the two edges it shortens.
+      const double perimeter = cs.corners.empty() ? 2 * pi : 8.0;
+      EXPECT_NEAR(std::abs(area), input_area,
+                  straight.border_chord_tolerance * h * perimeter +
+                    double(r.collapsed_border_edges) * straight.min_border_edge * h * 2 * h);
+      std::cout << "[ figures  ] " << cs.name << " layout " << index << ": straight " << r.faces << " faces, "
+                << 100 * r.quad_fraction() << "% quads, smallest face " << smallest_face_area(q) / (h * h)
+                << " cells; exact " << re.faces << " faces, " << 100 * re.quad_fraction() << "% quads, smallest face "
+                << exact_smallest / (h * h) << " cells\n";
+
+      // The tolerances are relative to the grid spacing: the same panels at any scale.
+      Mesh big = m;
+      for(vertex_descriptor v : big.vertices()) big.point(v) = K::Point_3(1000 * big.point(v).x(), 1000 * big.point(v).y(), 0);
+      const Uv_map big_uv = set_uv(big, [&](face_descriptor, vertex_descriptor v) { return to_uv(xy(m, v)); });
+      Mesh qb;
+      const auto rb = QL::extract_quad_mesh(big, big_uv, qb, straight);
+      EXPECT_EQ(rb.faces_by_sides, r.faces_by_sides);
+      EXPECT_EQ(rb.vertices, r.vertices);
+    }
+    // The layouts do cut slivers and short edges off the exact cells.
+    EXPECT_GT(exact_slivers + exact_short, 0u);
+  }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -948,13 +1133,14 @@ TEST(QuadExtraction, ConesGiveTheirFacesAndCutsAreSewn)
     {"-pi at a grid edge midpoint", 1.5, Vec2(2, 1.5), true, 3, 3, 1},
   };
   for(const Cone_case& cs : cases)
+  for(const bool exact : {true, false})
   {
-    SCOPED_TRACE(cs.name);
+    SCOPED_TRACE(std::string(cs.name) + (exact ? ", exact border" : ", straight border panels"));
     Mesh q[2];
     for(int cut = 0; cut < 2; ++cut)
     {
       const Uv_map uv = cone_layout(m, cs.power, lambda, cs.w0, cut == 0 ? pi : 0.0);
-      const auto r = QL::extract_quad_mesh(m, uv, q[cut]);
+      const auto r = QL::extract_quad_mesh(m, uv, q[cut], exact ? exact_border() : QL::Quad_extraction_options());
       drop(m, uv);
       const Mesh_check c = check_mesh(q[cut]);
       expect_valid_disk(q[cut], c);
@@ -966,8 +1152,9 @@ TEST(QuadExtraction, ConesGiveTheirFacesAndCutsAreSewn)
       EXPECT_GT(r.seam_edges, 10u);
       // No T-junction and no unsewn cut: one border loop, on the input border; the only
       // interior irregularity is the cone's.
-      for(vertex_descriptor v : q[cut].vertices())
-        if(q[cut].is_border(v)) EXPECT_NEAR(xy(q[cut], v).norm(), 1.0, 1e-3);
+      if(exact)
+        for(vertex_descriptor v : q[cut].vertices())
+          if(q[cut].is_border(v)) EXPECT_NEAR(xy(q[cut], v).norm(), 1.0, 1e-3);
       EXPECT_EQ(r.interior_non_quads, cs.interior_non_quads);
       EXPECT_EQ(c.interior_vertices_not_valence_4, cs.irregular_vertices);
       if(cs.power < 1 && !cs.at_vertex) EXPECT_GE(r.slit_segments, 1u);
@@ -1246,6 +1433,197 @@ TEST(QuadExtraction, OtherGraphTypes)
   Mesh copy;
   CGAL::copy_face_graph(out, copy);
   EXPECT_TRUE(same_quad_mesh(copy, expected, 1e-12));
+}
+
+/// Checks of a quad mesh of the pipeline against the exact surface: validity, Euler
+/// characteristic 1, quad fraction, non-quads away from the border only next to cones,
+/// distance to the input, deviation from the exact principal directions.
+struct Pipeline_figures
+{
+  std::size_t faces = 0;
+  double quad_fraction = 0, distance = 0, mean_deviation = 0, max_deviation = 0, min_edge = 0;
+  double mean_deviation_away_from_cones = 0; // edges farther than two mean edge lengths from every cone
+  std::size_t interior_non_quads = 0, far_from_cones = 0;
+};
+
+Pipeline_figures check_pipeline_quads(const Mesh& q, const Mesh& input, const Reference_surfaces::Reference_mesh& ref,
+                                      const Reference_surfaces::Surface& S, const std::vector<Vec3>& cone_points)
+{
+  Pipeline_figures out;
+  const Mesh_check c = check_mesh(q);
+  expect_valid_disk(q, c);
+  out.faces = q.number_of_faces();
+  out.quad_fraction = c.sizes.count(4) ? double(c.sizes.at(4)) / double(q.number_of_faces()) : 0.0;
+  out.min_edge = c.min_edge / c.mean_edge;
+  for(face_descriptor f : q.faces())
+  {
+    std::vector<Vec3> corners;
+    bool border = false;
+    for(halfedge_descriptor h : halfedges_around_face(q.halfedge(f), q))
+    {
+      corners.push_back(xyz(q.point(q.target(h))));
+      border = border || q.is_border(q.target(h));
+    }
+    if(border || corners.size() == 4) continue;
+    ++out.interior_non_quads;
+    Vec3 centre(0, 0, 0);
+    double size = 0;
+    for(std::size_t i = 0; i < corners.size(); ++i)
+    {
+      centre += corners[i] / double(corners.size());
+      size = std::max(size, (corners[i] - corners[(i + 1) % corners.size()]).norm());
+    }
+    double nearest = std::numeric_limits<double>::max();
+    for(const Vec3& p : cone_points) nearest = std::min(nearest, (p - centre).norm());
+    if(nearest > 1.5 * size) ++out.far_from_cones;
+  }
+  const AABB_tree tree(faces(input).first, faces(input).second, input);
+  out.distance = max_distance_to_surface(q, tree) / ref.bbox_diagonal();
+  const auto deviation = principal_deviation(q, input, tree, ref, S);
+  out.mean_deviation = deviation.first;
+  out.max_deviation = deviation.second;
+  out.mean_deviation_away_from_cones = principal_deviation(q, input, tree, ref, S, cone_points, 2 * c.mean_edge).first;
+  return out;
+}
+
+TEST(QuadExtraction, QuadricsAndRoofThroughThePipelineWithCones)
+{
+  // The layout stage of qiso with the exact principal directions, at the default spacing,
+  // then the remesh stage: the criteria of the quad mesh on surfaces with umbilics. The
+  // cones are the ones qiso finds (two lemons on the quadrics; two lemons and two stars on
+  // the roof), or the vertices nearest to the exact umbilics.
+  const std::filesystem::path dir =
+    std::filesystem::temp_directory_path() / ("qiso_test_remesh_quadrics_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  for(const std::string name : {"paraboloid", "ellipsoid", "roof"})
+  {
+    const Reference_surfaces::Surface S = Reference_surfaces::make_surface(name);
+    const Reference_surfaces::Reference_mesh ref = Reference_surfaces::make_reference_mesh(S, 3000);
+    const std::string off = (dir / (name + ".off")).string();
+    Reference_surfaces::write_off(ref, off);
+    const std::string umbilic_cones = (dir / (name + "_cones.txt")).string();
+    {
+      std::ofstream os(umbilic_cones);
+      for(const auto& u : ref.umbilics)
+      {
+        std::size_t best = 0;
+        for(std::size_t i = 0; i < ref.parameters.size(); ++i)
+          if((ref.parameters[i] - u.st).norm() < (ref.parameters[best] - u.st).norm()) best = i;
+        os << best << ' ' << u.twice_index << '\n';
+      }
+    }
+    for(const std::string cones : {std::string("auto"), umbilic_cones})
+    {
+      SCOPED_TRACE(name + (cones == "auto" ? " with the cones qiso finds" : " with cones at the exact umbilics"));
+      qiso::Pipeline p;
+      p.input = qiso::read_input_mesh(off);
+      p.options.cones = cones;
+      p.options.quiet = true;
+      p.progress = qiso::Progress(true);
+      p.mean_edge_length = ref.mean_edge_length();
+      p.bbox_diagonal = ref.bbox_diagonal();
+      Mesh& m = p.input.mesh;
+      ASSERT_EQ(m.number_of_vertices(), ref.points.size());
+      auto dmax = m.add_property_map<vertex_descriptor, K::Vector_3>("v:dmax").first;
+      auto dmin = m.add_property_map<vertex_descriptor, K::Vector_3>("v:dmin").first;
+      auto kmax = m.add_property_map<vertex_descriptor, double>("v:kmax").first;
+      auto kmin = m.add_property_map<vertex_descriptor, double>("v:kmin").first;
+      for(vertex_descriptor v : m.vertices())
+      {
+        const auto& fr = ref.frames[std::size_t(v)];
+        dmax[v] = K::Vector_3(fr.dmax.x(), fr.dmax.y(), fr.dmax.z());
+        dmin[v] = K::Vector_3(fr.dmin.x(), fr.dmin.y(), fr.dmin.z());
+        kmax[v] = fr.kmax;
+        kmin[v] = fr.kmin;
+      }
+      auto alpha = m.add_property_map<Mesh::Edge_index, double>("e:alpha").first;
+      QL::compute_curvature_line_angles(m, dmax, alpha);
+      {
+        qiso::Output_files out(dir / (name + "_out"));
+        qiso::run_layout_stage(p, out);
+        qiso::run_remesh_stage(p, out);
+        out.commit();
+      }
+      std::vector<Vec3> cone_points;
+      for(const auto& c : p.cones) cone_points.push_back(xyz(m.point(c.vertex)));
+      EXPECT_EQ(p.cones.size(), name == "roof" ? 4u : 2u);
+      const Pipeline_figures f = check_pipeline_quads(p.quads, m, ref, S, cone_points);
+      const double modulus = p.report["modulus"]["mean"].number() * 180 / pi;
+      EXPECT_GE(f.faces, 300u);
+      EXPECT_LE(f.faces, 5000u);
+      EXPECT_GE(f.quad_fraction, 0.85);
+      EXPECT_EQ(f.far_from_cones, 0u);
+      EXPECT_LE(f.interior_non_quads, 3 * p.cones.size());
+      EXPECT_LE(f.distance, 1e-6);
+      // The quadrics meet the 6 degree target. The roof does not (7.5 degrees, 6.4 away from
+      // the cones): its layout's modulus is 4.7 degrees per input edge with these cones, and
+      // the grid lines cannot follow the curvature lines better than the layout does; the
+      // bound guards what is reached.
+      EXPECT_LE(f.mean_deviation, name == "roof" ? 8.0 : 6.0);
+      std::cout << "[ figures  ] " << name << " (exact directions, " << (cones == "auto" ? "found" : "umbilic") << " cones "
+                << p.cones.size() << ", default spacing): " << f.faces << " faces, " << 100 * f.quad_fraction << "% quads, "
+                << f.interior_non_quads << " interior non-quads, distance/diagonal " << f.distance
+                << ", principal deviation mean " << f.mean_deviation << " max " << f.max_deviation
+                << " deg, mean farther than two edges from the cones " << f.mean_deviation_away_from_cones
+                << " deg (layout modulus mean " << modulus << " deg), min edge/mean " << f.min_edge << '\n';
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(QuadExtraction, BundledMeshesThroughQisoWithEstimatedDirections)
+{
+  // qiso as a user runs it (estimated curvature, automatic cones, default spacing) on the
+  // bundled meshes, which are reference meshes of 3000 vertices: the quad mesh against the
+  // exact surface.
+  const std::filesystem::path dir =
+    std::filesystem::temp_directory_path() / ("qiso_test_remesh_bundled_" + std::to_string(::getpid()));
+  for(const std::string name : {"enneper", "paraboloid", "ellipsoid", "roof"})
+  {
+    SCOPED_TRACE(name);
+    const Reference_surfaces::Surface S = Reference_surfaces::make_surface(name);
+    const Reference_surfaces::Reference_mesh ref = Reference_surfaces::make_reference_mesh(S, 3000);
+    const std::string off = std::string(QISO_SOURCE_DIR) + "/examples/Quasiisothermic_layout/data/" + name + ".off";
+    Mesh m;
+    ASSERT_TRUE(CGAL::IO::read_polygon_mesh(off, m));
+    ASSERT_EQ(m.number_of_vertices(), ref.points.size());
+    double mismatch = 0;
+    for(vertex_descriptor v : m.vertices()) mismatch = std::max(mismatch, (xyz(m.point(v)) - ref.points[std::size_t(v)]).norm());
+    ASSERT_LE(mismatch, 1e-9 * ref.bbox_diagonal()) << "the bundled mesh is not the reference mesh";
+    const std::string command = std::string("\"") + QISO_EXECUTABLE + "\" \"" + off + "\" --stage remesh --quiet -o \"" +
+                                dir.string() + "\"";
+    ASSERT_EQ(std::system(command.c_str()), 0) << command;
+    Mesh q;
+    ASSERT_TRUE(CGAL::IO::read_polygon_mesh((dir / "quads.obj").string(), q));
+    std::vector<Vec3> cone_points;
+    std::ifstream cones(dir / "cones.txt");
+    for(std::string line; std::getline(cones, line);)
+    {
+      std::istringstream ss(line);
+      std::size_t vertex;
+      if(line.empty() || line[0] == '#' || !(ss >> vertex)) continue;
+      cone_points.push_back(ref.points[vertex]);
+    }
+    const Pipeline_figures f = check_pipeline_quads(q, m, ref, S, cone_points);
+    // The layout's modulus against the estimated directions, from report.json.
+    std::ifstream report(dir / "report.json");
+    const std::string json((std::istreambuf_iterator<char>(report)), std::istreambuf_iterator<char>());
+    const std::size_t at = json.find("\"mean\":", json.find("\"modulus\": {"));
+    ASSERT_NE(at, std::string::npos);
+    const double modulus = std::stod(json.substr(at + 7)) * 180 / pi;
+    EXPECT_GE(f.quad_fraction, 0.85);
+    EXPECT_EQ(f.far_from_cones, 0u);
+    EXPECT_LE(f.distance, 1e-6);
+    // As with the exact directions: the roof misses the 6 degree target by its layout's modulus.
+    EXPECT_LE(f.mean_deviation, name == "roof" ? 8.0 : 6.0);
+    std::cout << "[ figures  ] " << name << " (estimated directions, " << cone_points.size() << " cones, default spacing): "
+              << f.faces << " faces, " << 100 * f.quad_fraction << "% quads, " << f.interior_non_quads
+              << " interior non-quads, distance/diagonal " << f.distance << ", principal deviation mean "
+              << f.mean_deviation << " max " << f.max_deviation << " deg, mean farther than two edges from the cones "
+              << f.mean_deviation_away_from_cones << " deg (layout modulus against the estimated directions "
+              << modulus << " deg), min edge/mean " << f.min_edge << '\n';
+    std::filesystem::remove_all(dir);
+  }
 }
 
 // ---------------------------------------------------------------------------------------

@@ -7,6 +7,7 @@
 #include <CGAL/Quasiisothermic_layout/internal/quad_extraction/cell_faces.h>
 #include <CGAL/Quasiisothermic_layout/internal/quad_extraction/grid_overlay.h>
 #include <CGAL/Quasiisothermic_layout/internal/quad_extraction/lifting.h>
+#include <CGAL/Quasiisothermic_layout/internal/quad_extraction/panel_border.h>
 #include <CGAL/Quasiisothermic_layout/internal/quad_extraction/seamless_layout.h>
 
 #include <CGAL/Named_function_parameters.h>
@@ -23,8 +24,10 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <unordered_map>
 #include <unordered_set>
 #include <vector>
 
@@ -48,11 +51,38 @@ enum class Lifting
 
 /// \ingroup PkgQuasiisothermicLayoutRef
 ///
+/// How the faces of the quad mesh at the input border are closed.
+enum class Border_panels
+{
+  /// Straight-edged panels, as they are built: between two points where grid lines meet the
+  /// border, the input border vertices within `Quad_extraction_options::border_chord_tolerance`
+  /// of the chord are dropped (a corner of the footprint farther away stays), a face that is
+  /// left with its chord only is removed, and edges at the border shorter than
+  /// `Quad_extraction_options::min_border_edge` are collapsed, so that no sliver panel remains.
+  straight,
+  /// Every grid cell cut by the border is the exact intersection of the cell with the surface:
+  /// the border of the quad mesh is the input's, through all its vertices.
+  exact
+};
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
 /// Options of `extract_quad_mesh()`.
 struct Quad_extraction_options
 {
   /// Used when log scale factors are given; without them the lifting is affine.
   Lifting lifting = Lifting::projective;
+  /// The faces at the border: straight-edged panels or exact trimmed cells.
+  Border_panels border = Border_panels::straight;
+  /// With straight panels: how far (in local grid spacings, the length on the surface of one
+  /// grid unit there) a dropped input border vertex may be from the panel edge that replaces
+  /// the border. The area a panel gains or loses is at most this times its border length.
+  double border_chord_tolerance = 0.1;
+  /// With straight panels: edges with an end on the border shorter than this (in local grid
+  /// spacings) are collapsed into their end on the grid, where the mesh stays a manifold
+  /// disk. It removes the corner triangles and strips that a border passing close to a grid
+  /// point or along a grid line cuts off; the border moves by at most this much there.
+  double min_border_edge = 0.25;
   /// Two vertices of the quad mesh joined by an edge shorter than this, relative to the
   /// mean edge length of the quad mesh, are merged, and a face that shrinks to nothing is
   /// dropped. It only catches coincidences left by round-off (a border edge that misses a
@@ -75,7 +105,7 @@ struct Quad_extraction_options
 template <class VertexDescriptor>
 struct Quad_mesh_cone
 {
-  VertexDescriptor vertex;
+  VertexDescriptor vertex; ///< the cone's vertex in the input mesh
   /// The curvature \f$2\pi\f$ minus the angle sum in the layout, rounded to a multiple of
   /// \f$\pi/2\f$, in units of \f$\pi\f$ (1 for an angle of \f$\pi\f$, -1 for \f$3\pi\f$).
   double curvature_over_pi = 0;
@@ -93,7 +123,9 @@ struct Quad_mesh_cone
 template <class VertexDescriptor>
 struct Quad_mesh_extraction_report
 {
-  std::size_t vertices = 0, edges = 0, faces = 0; ///< added to the output mesh
+  std::size_t vertices = 0; ///< vertices added to the output mesh
+  std::size_t edges = 0;    ///< edges added to the output mesh
+  std::size_t faces = 0;    ///< faces added to the output mesh
   std::map<std::size_t, std::size_t> faces_by_sides; ///< number of sides -> number of faces
   std::size_t trimmed_faces = 0;           ///< faces with a side on the input border
   std::size_t interior_faces = 0;          ///< the others: whole grid cells
@@ -106,9 +138,13 @@ struct Quad_mesh_extraction_report
   std::size_t snapped_border_vertices = 0; ///< border vertices moved by `border_snap_tolerance`
   std::size_t merged_vertices = 0;         ///< vertices merged by `merge_tolerance`
   std::size_t collapsed_faces = 0;         ///< faces of zero size that the merge removed
+  std::size_t dropped_border_vertices = 0; ///< input border vertices dropped for straight panel edges
+  std::size_t collapsed_border_edges = 0;  ///< short edges at the border collapsed (straight panels)
+  std::size_t removed_border_faces = 0;    ///< border caps and slivers removed (straight panels)
+  double max_border_chord_deviation = 0;   ///< largest distance of a dropped border vertex to its panel edge, in local grid spacings
   double max_uv_rounding = 0;              ///< largest move of a layout corner to make it exactly seamless
-  std::vector<Quad_mesh_cone<VertexDescriptor>> cones;
-  double seconds = 0;
+  std::vector<Quad_mesh_cone<VertexDescriptor>> cones; ///< where every cone of the layout ended up
+  double seconds = 0; ///< wall-clock time
 
   /// The fraction of the faces that are quadrilaterals.
   double quad_fraction() const
@@ -197,6 +233,91 @@ Layout_mesh make_layout_mesh(const TriangleMesh& tm, HalfedgeUvMap uv,
   return m;
 }
 
+/// Rewrites the faces at the border as straight-edged panels (`Border_panels::straight`).
+/// `find`/`representative`: the vertex merge of the extraction, extended by the collapses.
+template <class Find, class Report>
+void straighten_border_panels(const Layout_mesh& mesh, const Seamless_layout& layout, const Grid_overlay& overlay,
+                              const Cell_faces& cells, const std::vector<std::array<double, 3>>& point,
+                              const std::vector<std::array<double, 3>>& position, const Quad_extraction_options& options,
+                              Find& find, std::vector<int>& representative, std::vector<std::vector<int>>& face_corners,
+                              std::vector<char>& face_trimmed, std::vector<int>& output_face_of_cell, Report& report)
+{
+  if(!(options.border_chord_tolerance >= 0) || !(options.min_border_edge >= 0))
+    throw std::invalid_argument("the border chord tolerance and the minimum border edge must be >= 0");
+  const std::size_t nv = mesh.number_of_vertices, n_overlay = overlay.number_of_vertices();
+  // The length on the surface of one grid unit along every border edge, at its vertices.
+  std::vector<double> scale(n_overlay, 0.0), weight(n_overlay, 0.0);
+  for(std::size_t e = 0; e < mesh.number_of_edges(); ++e)
+  {
+    if(!mesh.is_border_edge(int(e))) continue;
+    const auto& s = mesh.edge_sides[e];
+    const Uv& A = layout.corner_uv[std::size_t(s[0])][std::size_t((s[1] + 2) % 3)];
+    const Uv& B = layout.corner_uv[std::size_t(s[0])][std::size_t(s[1])];
+    const double uv_length = std::hypot(B[0] - A[0], B[1] - A[1]);
+    const auto& p = point[std::size_t(mesh.edge_vertices[e][0])];
+    const auto& q = point[std::size_t(mesh.edge_vertices[e][1])];
+    const double length = std::sqrt(CGAL::square(p[0] - q[0]) + CGAL::square(p[1] - q[1]) + CGAL::square(p[2] - q[2]));
+    if(!(uv_length > 0) || !(length > 0)) continue;
+    const double ratio = length / uv_length;
+    auto add = [&](int id) {
+      const std::size_t r = std::size_t(find(id));
+      scale[r] += ratio;
+      weight[r] += 1;
+    };
+    add(mesh.edge_vertices[e][0]);
+    add(mesh.edge_vertices[e][1]);
+    for(std::size_t c = overlay.crossing_begin[e]; c < overlay.crossing_begin[e + 1]; ++c) add(int(nv + c));
+  }
+  for(std::size_t id = 0; id < n_overlay; ++id)
+    if(weight[id] > 0) scale[id] /= weight[id];
+  // Which end of a collapsed edge stays: an interior grid point, a grid point on the border,
+  // an input vertex (when collapses happen, those off the grid lines left are the corners of
+  // the footprint), a grid line's crossing with a border edge.
+  std::vector<unsigned char> rank(n_overlay, 3);
+  for(std::size_t id = 0; id < n_overlay; ++id)
+  {
+    if(cells.grid_point[id]) rank[id] = cells.on_border[id] ? 1 : 0;
+    else if(id < nv) rank[id] = 2;
+  }
+
+  Panel_border_statistics stats;
+  std::vector<int> collapsed_into(n_overlay, -1);
+  {
+    Panel_faces panels(face_corners, position, scale, rank);
+    panels.straighten(options.border_chord_tolerance, stats);
+    if(options.min_border_edge > 0)
+    {
+      panels.collapse_short_border_edges(options.min_border_edge, stats, collapsed_into);
+      panels.straighten(options.border_chord_tolerance, stats);
+    }
+  }
+  for(std::size_t id = 0; id < n_overlay; ++id)
+    if(collapsed_into[id] >= 0) representative[id] = collapsed_into[id];
+
+  // Drop the removed faces.
+  std::vector<int> new_index(face_corners.size(), -1);
+  std::size_t kept = 0;
+  for(std::size_t f = 0; f < face_corners.size(); ++f)
+  {
+    if(face_corners[f].empty()) continue;
+    new_index[f] = int(kept);
+    if(kept != f)
+    {
+      face_corners[kept] = std::move(face_corners[f]);
+      face_trimmed[kept] = face_trimmed[f];
+    }
+    ++kept;
+  }
+  face_corners.resize(kept);
+  face_trimmed.resize(kept);
+  for(int& f : output_face_of_cell)
+    if(f >= 0) f = new_index[std::size_t(f)];
+  report.dropped_border_vertices = stats.dropped_border_vertices;
+  report.collapsed_border_edges = stats.collapsed_edges;
+  report.removed_border_faces = stats.removed_caps + stats.collapsed_faces;
+  report.max_border_chord_deviation = stats.max_chord_deviation;
+}
+
 } // namespace quad_extraction
 } // namespace internal
 
@@ -208,8 +329,12 @@ Layout_mesh make_layout_mesh(const TriangleMesh& tm, HalfedgeUvMap uv,
 ///
 /// It has a vertex at every integer grid point inside the surface and where a grid line
 /// crosses the input border, an edge for every grid segment, and a face for every grid cell.
-/// A cell cut by the border becomes a trimmed polygon closed by the border, whose input
-/// vertices are kept so that the border of the quad mesh is the input's. Cuts of the layout
+/// A cell cut by the border becomes a trimmed polygon closed by the border. By default
+/// (`Border_panels::straight`) it is a straight-edged panel: the border between two grid
+/// line crossings is the chord wherever the input border stays within
+/// `Quad_extraction_options::border_chord_tolerance` of it, and short edges at the border are
+/// collapsed into the grid, so that no sliver panel remains; with `Border_panels::exact` the
+/// input border vertices are all kept and the border of the quad mesh is the input's. Cuts of the layout
 /// are sewn: a grid line that leaves one side of a seam continues on the other, with no
 /// duplicate vertices and no T-junctions. Around a cone the faces come out as the cone's
 /// position on the grid dictates: a \f$+\pi\f$ cone at a grid edge midpoint lies in a
@@ -234,7 +359,8 @@ Layout_mesh make_layout_mesh(const TriangleMesh& tm, HalfedgeUvMap uv,
 /// \tparam NamedParametersOut optional `vertex_point_map` of `quads`
 ///
 /// \throws Quad_extraction_error when the layout is not seamless, folds, or a grid cell meets
-///         the surface in a region that is not a disk; nothing is added to `quads` then.
+///         the surface in a region that is not a disk; `std::invalid_argument` for a negative
+///         tolerance in `options`; nothing is added to `quads` then.
 template <class TriangleMesh, class HalfedgeUvMap, class VertexLogScaleMap, class PolygonMesh,
           class NamedParametersIn = parameters::Default_named_parameters,
           class NamedParametersOut = parameters::Default_named_parameters,
@@ -393,6 +519,25 @@ extract_quad_mesh(const TriangleMesh& tm, HalfedgeUvMap uv, VertexLogScaleMap lo
     face_trimmed.push_back(cells.trimmed[f]);
   }
 
+  if(options.border == Border_panels::straight)
+    straighten_border_panels(mesh, layout, overlay, cells, point, position, options, find, representative,
+                             face_corners, face_trimmed, output_face_of_cell, report);
+
+  // Border vertices of the output: ends of edges with one face.
+  std::unordered_map<std::uint64_t, int> edge_faces;
+  for(const auto& fc : face_corners)
+    for(std::size_t i = 0; i < fc.size(); ++i)
+    {
+      const std::uint64_t a = std::uint64_t(fc[i]), b = std::uint64_t(fc[(i + 1) % fc.size()]);
+      ++edge_faces[std::min(a, b) << 32 | std::max(a, b)];
+    }
+  std::vector<char> final_on_border(n_overlay, 0);
+  for(const auto& kv : edge_faces)
+    if(kv.second == 1)
+    {
+      final_on_border[std::size_t(kv.first >> 32)] = 1;
+      final_on_border[std::size_t(kv.first & 0xffffffffu)] = 1;
+    }
   // The output mesh.
   std::vector<out_vertex> out_vertex_of(n_overlay, boost::graph_traits<PolygonMesh>::null_vertex());
   std::vector<int> incident_faces(n_overlay, 0);
@@ -404,7 +549,7 @@ extract_quad_mesh(const TriangleMesh& tm, HalfedgeUvMap uv, VertexLogScaleMap lo
     out_vertex_of[id] = add_vertex(quads);
     put(vpm_out, out_vertex_of[id], Out_point(position[id][0], position[id][1], position[id][2]));
     ++report.vertices;
-    if(cells.on_border[id])
+    if(final_on_border[id])
     {
       bool on_grid_line = cells.grid_point[id];
       if(id < nv) on_grid_line = on_grid_line || is_integer(layout.vertex_uv[id][0]) || is_integer(layout.vertex_uv[id][1]);
@@ -437,7 +582,7 @@ extract_quad_mesh(const TriangleMesh& tm, HalfedgeUvMap uv, VertexLogScaleMap lo
     {
       ++report.interior_faces;
       // A whole cell may still touch the border at a vertex on one of its sides.
-      if(fc.size() != 4 && std::none_of(fc.begin(), fc.end(), [&](int id) { return cells.on_border[std::size_t(id)] != 0; }))
+      if(fc.size() != 4 && std::none_of(fc.begin(), fc.end(), [&](int id) { return final_on_border[std::size_t(id)] != 0; }))
         ++report.interior_non_quads;
     }
   }
@@ -454,7 +599,7 @@ extract_quad_mesh(const TriangleMesh& tm, HalfedgeUvMap uv, VertexLogScaleMap lo
     {
       cone.is_quad_mesh_vertex = true;
       cone.valence_or_sides = std::size_t(incident_faces[std::size_t(r)]);
-      cone.at_border = cells.on_border[std::size_t(r)] != 0;
+      cone.at_border = final_on_border[std::size_t(r)] != 0;
     }
     else if(overlay.vertex_piece[std::size_t(c.vertex)] >= 0)
     {

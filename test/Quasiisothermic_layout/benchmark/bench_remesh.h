@@ -5,7 +5,9 @@
 // isothermic coordinates as the layout, at about a thousand cells (the default spacing:
 // time against input triangles) and at one cell per eight triangles (output growing with
 // the input: time against triangles + faces), next to the conformal solve of the same mesh
-// (the step before it in the pipeline) and the remesh stage of qiso as a whole process.
+// (the step before it in the pipeline), the remesh stage of qiso as a whole process, and
+// qiso on the roof (estimated curvature, four cones) with its remesh stage against its
+// conformal solve.
 
 #ifndef QISO_BENCH_REMESH_H
 #define QISO_BENCH_REMESH_H
@@ -184,6 +186,28 @@ inline void run(const Config& config, Table& table)
       m.counters["remesh_ms"] = 1e3 * remesh;
       table.add(section, "qiso --stage remesh (whole process)", T, m);
       if(layout > 0) table.add_figure(section, "qiso remesh stage / layout stage @" + std::to_string(T), remesh / layout, "well below 1");
+    }
+    if(!config.qiso_executable.empty())
+    {
+      // The roof as a user runs it: estimated curvature, four cones, default spacing; the
+      // remesh stage against the conformal solve of the same run.
+      const Reference_surfaces::Reference_mesh roof =
+        Reference_surfaces::make_reference_mesh(Reference_surfaces::make_surface("roof"), triangles / 2);
+      const std::filesystem::path off = std::filesystem::path(config.work_directory) / ("remesh_roof_" + std::to_string(T) + ".off");
+      const std::filesystem::path out = std::filesystem::path(config.work_directory) / "remesh_roof_out";
+      Reference_surfaces::write_off(roof, off.string());
+      Measurement m = measure_process({config.qiso_executable, off.string(), "--stage", "remesh", "--quiet", "-o", out.string()});
+      std::ifstream in(out / "report.json");
+      std::stringstream text;
+      text << in.rdbuf();
+      const double remesh = report_number(text.str(), "seconds", "remesh");
+      const double conformal = report_number(text.str(), "conformal", "seconds");
+      m.counters["remesh_ms"] = 1e3 * remesh;
+      m.counters["conformal_ms"] = 1e3 * conformal;
+      m.counters["faces"] = report_number(text.str(), "remesh", "faces");
+      table.add(section, "qiso --stage remesh, roof with cones (whole process)", T, m);
+      if(conformal > 0)
+        table.add_figure(section, "roof: remesh stage / conformal solve @" + std::to_string(T), remesh / conformal, "well below 1");
     }
     const Measurement* x = table.find(section, "extract quad mesh, ~1000 cells", T);
     const Measurement* y = table.find(section, "conformal solve (default solver)", T);
