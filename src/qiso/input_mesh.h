@@ -180,17 +180,27 @@ inline bool is_number_token(const std::string& t)
 inline void prescan_off(std::istream& in, const std::string& name, std::size_t bytes)
 {
   // CGAL's header parser adds the vertex and face counts in int arithmetic: bound every
-  // number of the header area by the file size before it reads them.
+  // number of the header by the file size before it reads them. The header is the keyword
+  // (which may be missing), the dimension for "nOFF", and the three counts; the numbers
+  // after them are coordinates, which may be large integers.
   {
     const std::streampos start = in.tellg();
     std::string line, token;
-    int tokens = 0;
-    while(tokens < 6 && std::getline(in, line))
+    int numbers = 0, header_numbers = 3;
+    bool first = true;
+    while(numbers < header_numbers && std::getline(in, line))
     {
       std::istringstream ss(line.substr(0, line.find('#')));
-      while(tokens < 6 && ss >> token)
+      while(numbers < header_numbers && ss >> token)
       {
-        ++tokens;
+        const bool keyword = first && token.find("OFF") != std::string::npos;
+        first = false;
+        if(keyword)
+        {
+          if(token.find('n') != std::string::npos) header_numbers = 4;
+          continue;
+        }
+        ++numbers;
         std::size_t digits = 0;
         while(digits < token.size() && std::isdigit((unsigned char)token[digits])) ++digits;
         if(digits == 0) continue;

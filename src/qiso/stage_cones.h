@@ -180,6 +180,7 @@ inline Json make_layout_seamless(Pipeline& p)
   r["max_scale"] = s.max_scale;
   r["flipped_triangles_before"] = s.flipped_triangles_before;
   r["flipped_triangles"] = s.flipped_triangles;
+  r["unfolding_rounds"] = s.unfolding_rounds;
   const auto [log_scale, have_log_scale] = mesh.property_map<Mesh::Vertex_index, double>("v:log_scale");
   if(have_log_scale && s.seam_edges > 0)
   {

@@ -225,6 +225,8 @@ inline void run_layout_stage(Pipeline& p, Output_files& out)
   c["symbolic_analyses"] = r.conformal.symbolic_analyses;
   c["line_search_halvings"] = r.conformal.line_search_halvings;
   c["degenerate_triangles"] = r.conformal.degenerate_triangles;
+  c["degenerate_triangles_without_flips"] = r.conformal.degenerate_triangles_without_flips;
+  c["intrinsic_flips"] = r.conformal.intrinsic_flips;
   c["seconds"] = r.conformal.seconds;
 
   Json& l = p.report["layout"];
@@ -235,6 +237,7 @@ inline void run_layout_stage(Pipeline& p, Output_files& out)
   l["seam_edges"] = r.seam_edges;
   l["flipped_triangles"] = r.flipped_triangles;
   l["max_boundary_alignment_error"] = r.max_boundary_alignment_error;
+  l["max_layout_closure_error"] = r.max_layout_closure_error;
 
   Json& m = p.report["modulus"];
   m["mean"] = modulus.mean;

@@ -1022,6 +1022,16 @@ TEST_F(Cli, ScaleInvariance)
   }
 }
 
+TEST_F(Cli, LargeIntegerCoordinatesAfterTheHeaderAreNoCounts)
+{
+  // A mesh far from the origin at a large scale: its first coordinates are integers larger
+  // than the file, which the check of the OFF header's counts must not take for counts.
+  Soup s = grid(16, 1e6);
+  for(auto& p : s.points)
+    for(double& c : p) c = std::round(c + 3e6);
+  expect_accepted(file("integers.off", to_off(s)), "integers", curvature_only());
+}
+
 // ---------------------------------------------------------------------------------------
 // Interrupted and failing runs leave nothing behind.
 

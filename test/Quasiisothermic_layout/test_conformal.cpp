@@ -27,6 +27,7 @@
 #include <CGAL/Eigen_solver_traits.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/boost/graph/Euler_operations.h>
 #include <CGAL/boost/graph/generators.h>
 
 #include <gtest/gtest.h>
@@ -906,7 +907,12 @@ TEST(Parameterization, GridSpacingRule)
   EXPECT_NEAR(r->report.parameter_area, r->report.surface_area / std::pow(r->report.grid_spacing, 2), 1e-6);
   parameterize(*r, {});
   EXPECT_NEAR(r->report.grid_spacing,
-              std::max(1.5 * r->report.mean_edge_length, std::sqrt(r->report.surface_area / 1000)), 1e-12);
+              std::max(r->report.mean_edge_length, std::sqrt(r->report.surface_area / 1000)), 1e-12);
+  // On a coarse mesh the floor decides: no cell narrower than a mean input edge.
+  auto coarse = prepare(reference("enneper", 500));
+  parameterize(*coarse, {});
+  EXPECT_GT(coarse->report.mean_edge_length, std::sqrt(coarse->report.surface_area / 1000));
+  EXPECT_NEAR(coarse->report.grid_spacing, coarse->report.mean_edge_length, 1e-12);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -1153,4 +1159,195 @@ TEST(LayoutStage, BadConeFilesAreRefusedAndWriteNothing)
     EXPECT_NE(output.find(expected), std::string::npos) << output;
     EXPECT_FALSE(fs::exists(outdir)) << output;
   }
+}
+
+// ---------------------------------------------------------------------------------------
+// The intrinsic Delaunay fallback (Ptolemy flips) for angles that have no flat metric on
+// the input connectivity.
+
+namespace {
+
+// A perturbed flat grid of (cells + 1)^2 vertices on [0, 1]^2 with one extra vertex at the
+// centroid of a triangle near (0.3, 0.3): that vertex has valence 3.
+Mesh flat_grid_with_a_valence_3_vertex(int cells, vertex_descriptor& valence_3)
+{
+  Mesh mesh;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> jitter(-0.15, 0.15);
+  std::vector<vertex_descriptor> grid;
+  const double h = 1.0 / cells;
+  for(int j = 0; j <= cells; ++j)
+    for(int i = 0; i <= cells; ++i)
+    {
+      const bool interior = i > 0 && j > 0 && i < cells && j < cells;
+      const double dx = interior ? jitter(rng) * h : 0, dy = interior ? jitter(rng) * h : 0;
+      grid.push_back(mesh.add_vertex(Kernel::Point_3(i * h + dx, j * h + dy, 0)));
+    }
+  auto at = [&](int i, int j) { return grid[std::size_t(j * (cells + 1) + i)]; };
+  Mesh::Face_index target_face;
+  const int ti = int(0.3 * cells), tj = int(0.3 * cells);
+  for(int j = 0; j < cells; ++j)
+    for(int i = 0; i < cells; ++i)
+    {
+      const auto f = mesh.add_face(at(i, j), at(i + 1, j), at(i + 1, j + 1));
+      mesh.add_face(at(i, j), at(i + 1, j + 1), at(i, j + 1));
+      if(i == ti && j == tj) target_face = f;
+    }
+  Kernel::Vector_3 centroid(0, 0, 0);
+  for(auto v : CGAL::vertices_around_face(mesh.halfedge(target_face), mesh))
+    centroid = centroid + (mesh.point(v) - CGAL::ORIGIN) / 3.0;
+  const auto h0 = CGAL::Euler::add_center_vertex(mesh.halfedge(target_face), mesh);
+  valence_3 = mesh.target(h0);
+  mesh.point(valence_3) = CGAL::ORIGIN + centroid;
+  return mesh;
+}
+
+// The signed angle at corner h (target) in the layout.
+double layout_angle(const Mesh& mesh, const Mesh::Property_map<Mesh::Halfedge_index, Kernel::Point_2>& uv,
+                    Mesh::Halfedge_index h)
+{
+  const auto p = uv[h], q = uv[mesh.next(h)], r = uv[mesh.prev(h)];
+  const auto a = q - p, b = r - p;
+  return std::atan2(a.x() * b.y() - a.y() * b.x(), a.x() * b.x() + a.y() * b.y());
+}
+
+} // namespace
+
+TEST(IntrinsicDelaunay, PtolemyFlipOfACocircularQuadKeepsLengthsAndEnergy)
+{
+  // Four points on a circle: the Ptolemy length of the other diagonal is its Euclidean
+  // length, and the energy (with its -pi x terms) is the same on both triangulations.
+  Mesh quad;
+  std::vector<vertex_descriptor> v;
+  for(double t : {0.3, 1.9, 3.0, 4.4})
+    v.push_back(quad.add_vertex(Kernel::Point_3(1.7 * std::cos(t), 1.7 * std::sin(t), 0)));
+  quad.add_face(v[0], v[1], v[2]);
+  quad.add_face(v[0], v[2], v[3]);
+  const QL::internal::Corner_table<Mesh> table(quad);
+  std::vector<double> log_length(table.number_of_edges());
+  int diagonal = -1;
+  for(std::size_t e = 0; e < log_length.size(); ++e)
+  {
+    const auto a = table.edge_vertices[e][0], b = table.edge_vertices[e][1];
+    log_length[e] = std::log(std::sqrt(CGAL::squared_distance(quad.point(v[a]), quad.point(v[b]))));
+    if(std::abs(a - b) == 2) diagonal = int(e);
+  }
+  ASSERT_GE(diagonal, 0);
+  const QL::internal::Intrinsic_triangulation before(table, log_length, {});
+  QL::internal::Intrinsic_triangulation after = before;
+  after.flip(diagonal);
+  const auto ends = after.edge_vertices[diagonal];
+  EXPECT_EQ(std::min(ends[0], ends[1]), 1);
+  EXPECT_EQ(std::max(ends[0], ends[1]), 3);
+  EXPECT_NEAR(std::exp(after.log_length[diagonal]), std::sqrt(CGAL::squared_distance(quad.point(v[1]), quad.point(v[3]))),
+              1e-13);
+  const std::vector<double> target{0.5 * pi, pi, 0.5 * pi, pi}; // any: they enter linearly
+  const std::vector<double> u(4, 0.0);                           // the cocircular metric itself
+  QL::internal::Conformal_evaluation e1, e2;
+  QL::internal::evaluate_intrinsic_energy(before, target, u, e1);
+  QL::internal::evaluate_intrinsic_energy(after, target, u, e2);
+  EXPECT_NEAR(e1.energy, e2.energy, 1e-12);
+  for(int i = 0; i < 4; ++i) EXPECT_NEAR(e1.gradient[i], e2.gradient[i], 1e-12);
+  // The energy's gradient is target minus angle sums, also on a flipped triangulation.
+  const std::vector<double> w = random_vector(4, 0.3, 2);
+  QL::internal::Conformal_evaluation at_w, plus, minus;
+  QL::internal::evaluate_intrinsic_energy(after, target, w, at_w);
+  for(int i = 0; i < 4; ++i)
+  {
+    std::vector<double> wp = w, wm = w;
+    wp[i] += 1e-6;
+    wm[i] -= 1e-6;
+    QL::internal::evaluate_intrinsic_energy(after, target, wp, plus);
+    QL::internal::evaluate_intrinsic_energy(after, target, wm, minus);
+    EXPECT_NEAR((plus.energy - minus.energy) / 2e-6, at_w.gradient[i], 1e-7);
+  }
+}
+
+TEST(Parameterization, FallsBackToIntrinsicDelaunayFlipsWhenTheFixedMeshHasNoFlatMetric)
+{
+  // A cone of angle 3 pi at a vertex of valence 3 needs three angles of pi there: on the
+  // input connectivity the conformal metric degenerates, and a layout of its lengths does
+  // not close up around the neighbouring vertices (the "texture coordinates differ between
+  // faces that no cut edge separates" of the seamless correction). A +pi cone balances it.
+  vertex_descriptor star;
+  Mesh mesh = flat_grid_with_a_valence_3_vertex(16, star);
+  ASSERT_EQ(mesh.degree(star), 3u);
+  vertex_descriptor lemon;
+  double best = std::numeric_limits<double>::infinity();
+  for(auto v : mesh.vertices())
+  {
+    const double d = CGAL::squared_distance(mesh.point(v), Kernel::Point_3(0.7, 0.65, 0));
+    if(d < best && mesh.degree(v) == 6)
+    {
+      best = d;
+      lemon = v;
+    }
+  }
+  const std::vector<Cone> cones{{star, -1}, {lemon, 1}};
+
+  // Plane, max-curvature direction y: alpha is the angle of the edge from the y axis.
+  auto alpha = mesh.add_property_map<Mesh::Edge_index, double>("e:alpha").first;
+  for(auto e : mesh.edges())
+  {
+    const auto d = mesh.point(mesh.vertex(e, 1)) - mesh.point(mesh.vertex(e, 0));
+    alpha[e] = QL::internal::line_angle(d.x(), d.y());
+  }
+  auto uv = mesh.add_property_map<Mesh::Halfedge_index, Kernel::Point_2>("h:uv").first;
+  auto log_scale = mesh.add_property_map<vertex_descriptor, double>("v:log_scale").first;
+  auto seam = mesh.add_property_map<Mesh::Edge_index, bool>("e:seam").first;
+
+  // The fixed-connectivity solve alone cannot give a flat metric here.
+  {
+    const QL::internal::Corner_table<Mesh> table(mesh);
+    std::vector<double> target(table.number_of_vertices(), 2 * pi), length(table.number_of_edges()), u(target.size(), 0);
+    std::vector<double> theta(target.size());
+    QL::compute_boundary_angles(mesh, alpha, CGAL::make_property_map(theta));
+    for(auto v : mesh.vertices())
+      if(mesh.is_border(v)) target[v] = theta[v];
+    target[star] = 3 * pi;
+    target[lemon] = pi;
+    for(auto e : mesh.edges())
+      length[e] = std::sqrt(CGAL::squared_distance(mesh.point(mesh.vertex(e, 0)), mesh.point(mesh.vertex(e, 1))));
+    QL::Discrete_conformal_map_solver<Mesh> solver;
+    bool degenerate = true;
+    try
+    {
+      degenerate = solver.solve(mesh, CGAL::make_property_map(length), CGAL::make_property_map(target),
+                                CGAL::make_property_map(u)).degenerate_triangles > 0;
+    }
+    catch(const QL::Conformal_map_error&) {}
+    EXPECT_TRUE(degenerate);
+  }
+
+  QL::Quasiisothermic_parameterization<Mesh> parameterization;
+  const QL::Parameterization_report r = parameterization.parameterize(mesh, alpha, cones, uv, log_scale, seam);
+  std::printf("valence-3 cone of angle 3 pi: %zu degenerate triangles without flips, %zu Ptolemy flips, %zu Newton steps, "
+              "angle error %.2g, closure %.2g, %zu flipped input triangles\n",
+              r.conformal.degenerate_triangles_without_flips, r.conformal.intrinsic_flips, r.conformal.iterations,
+              r.conformal.max_angle_error, r.max_layout_closure_error, r.flipped_triangles);
+  EXPECT_GT(r.conformal.intrinsic_flips, 0u);
+  EXPECT_EQ(r.conformal.degenerate_triangles, 0u);
+  EXPECT_LE(r.conformal.max_angle_error, 1e-10);
+  EXPECT_LE(r.max_layout_closure_error, 1e-8);
+  EXPECT_LE(r.max_boundary_alignment_error, 1e-9);
+
+  // The layout itself, independently of the solver's report: around every interior vertex
+  // the angles of the input triangles add up to its prescribed angle sum. At the star, three
+  // straight input triangles cannot span 3 pi without one of them folding: there the sum
+  // holds modulo 2 pi.
+  double worst = 0;
+  for(auto v : mesh.vertices())
+  {
+    if(mesh.is_border(v)) continue;
+    double sum = 0;
+    for(auto h : CGAL::halfedges_around_target(mesh.halfedge(v), mesh)) sum += layout_angle(mesh, uv, h);
+    const double expected = v == star ? 3 * pi : v == lemon ? pi : 2 * pi;
+    worst = std::max(worst, v == star ? std::abs(std::remainder(sum - expected, 2 * pi)) : std::abs(sum - expected));
+  }
+  EXPECT_LT(worst, 1e-8);
+
+  // The seamless correction accepts it: the corners of every wedge agree.
+  const QL::Seamless_layout_report s = QL::make_seamless(mesh, uv, seam, cones);
+  EXPECT_LT(s.max_seam_defect, 1e-8);
+  EXPECT_LT(s.max_cone_offset, 1e-8);
 }

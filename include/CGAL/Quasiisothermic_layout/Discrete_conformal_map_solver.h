@@ -46,6 +46,11 @@ struct Conformal_solve_report
   std::size_t symbolic_analyses = 0;   ///< symbolic analyses (orderings) of its pattern
   std::size_t line_search_halvings = 0;///< step halvings of the line search, over all steps
   std::size_t degenerate_triangles = 0;///< triangles that violate the triangle inequality at the end
+  /// Set by `Quasiisothermic_parameterization`: the degenerate triangles of the solve on the
+  /// input connectivity, and the Ptolemy flips of the intrinsic Delaunay solve that then
+  /// replaced it (0 when the input connectivity sufficed).
+  std::size_t degenerate_triangles_without_flips = 0;
+  std::size_t intrinsic_flips = 0;                   ///< see `degenerate_triangles_without_flips`
   double energy = 0;                   ///< the convex energy at the end
   double seconds = 0;                  ///< wall-clock time of the solve
   std::string solver;                  ///< a short name of the method and its linear algebra
@@ -84,7 +89,9 @@ template <class TriangleMesh, class SolverTraits = CGAL::Default>
 class Discrete_conformal_map_solver
 {
 public:
+  /// The linear algebra: `SolverTraits`, or `Default_sparse_cholesky_solver_traits`.
   using Solver_traits = typename CGAL::Default::Get<SolverTraits, Default_sparse_cholesky_solver_traits>::type;
+  /// The vertex type of the mesh.
   using vertex_descriptor = typename boost::graph_traits<TriangleMesh>::vertex_descriptor;
 
   /// \param angle_tolerance stop when every angle sum is within this of its target (radians)
@@ -95,8 +102,11 @@ public:
     : tolerance_(angle_tolerance), max_iterations_(max_iterations), traits_(std::move(traits))
   {}
 
+  /// The largest angle sum error at which the solve stops (radians).
   double angle_tolerance() const { return tolerance_; }
+  /// The largest number of Newton steps.
   std::size_t max_iterations() const { return max_iterations_; }
+  /// The linear algebra, for example to read its counters.
   Solver_traits& solver_traits() { return traits_; }
 
   /// A short description for reports: the method and the linear algebra.

@@ -10,6 +10,7 @@
 #include <CGAL/Quasiisothermic_layout/cut_graph.h>
 #include <CGAL/Quasiisothermic_layout/internal/conformal_energy.h>
 #include <CGAL/Quasiisothermic_layout/internal/corner_table.h>
+#include <CGAL/Quasiisothermic_layout/internal/intrinsic_delaunay.h>
 #include <CGAL/Quasiisothermic_layout/internal/line_angles.h>
 
 #include <CGAL/Named_function_parameters.h>
@@ -20,6 +21,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <deque>
@@ -49,15 +51,15 @@ struct Parameterization_options
 /// The grid spacing \f$h\f$ on the surface (a 3D length) for `options`:
 /// - `cells` = N: \f$h = \sqrt{A/N}\f$ with \f$A\f$ the surface area, i.e. about N cells;
 /// - `spacing_in_mean_edge_lengths` = H: \f$h = H\,\bar l\f$ (\f$\bar l\f$ the mean edge length);
-/// - default: \f$h = \max(1.5\,\bar l, \sqrt{A/1000})\f$: about a thousand cells, but no cell
-///   narrower than one and a half triangles, which the remesher could not resolve.
+/// - default: \f$h = \max(\bar l, \sqrt{A/1000})\f$: about a thousand cells, but no cell
+///   narrower than an input edge, finer than the input can say where the curvature lines run.
 inline double grid_spacing(double surface_area, double mean_edge_length, const Parameterization_options& options)
 {
   if(options.cells > 0 && options.spacing_in_mean_edge_lengths > 0)
     throw std::invalid_argument("give either a grid spacing or a cell count, not both");
   if(options.cells > 0) return std::sqrt(surface_area / double(options.cells));
   if(options.spacing_in_mean_edge_lengths > 0) return options.spacing_in_mean_edge_lengths * mean_edge_length;
-  return std::max(1.5 * mean_edge_length, std::sqrt(surface_area / 1000.0));
+  return std::max(mean_edge_length, std::sqrt(surface_area / 1000.0));
 }
 
 /// \ingroup PkgQuasiisothermicLayoutRef
@@ -77,11 +79,11 @@ inline double projective_weight(double log_scale) { return std::exp(-log_scale);
 /// What `Quasiisothermic_parameterization::parameterize()` did.
 struct Parameterization_report
 {
-  Boundary_angles_summary boundary;
-  Gauss_bonnet_balance gauss_bonnet;
-  Conformal_solve_report conformal;
-  std::size_t cones = 0;
-  std::size_t seam_edges = 0;
+  Boundary_angles_summary boundary; ///< the boundary angles \f$\theta_j\f$
+  Gauss_bonnet_balance gauss_bonnet; ///< the cones against the boundary
+  Conformal_solve_report conformal;  ///< what the conformal solver did
+  std::size_t cones = 0;             ///< the number of cones
+  std::size_t seam_edges = 0;        ///< interior edges of the cut graph
   double surface_area = 0;        ///< 3D area of the mesh
   double mean_edge_length = 0;    ///< of the input
   double grid_spacing = 0;        ///< the spacing on the surface, a 3D length
@@ -89,6 +91,10 @@ struct Parameterization_report
   double layout_scale = 0;        ///< the scale applied to the laid-out flat metric
   std::size_t flipped_triangles = 0;  ///< faces with non-positive signed area in the layout
   double max_boundary_alignment_error = 0; ///< max over boundary edges of |alpha - alpha~| mod pi
+  /// Largest distance between the positions one vertex gets in the faces of one wedge (a fan
+  /// between cut or boundary edges) when the layout is developed face by face, in grid
+  /// units: round-off for a flat metric.
+  double max_layout_closure_error = 0;
 };
 
 /// \ingroup PkgQuasiisothermicLayoutRef
@@ -101,12 +107,24 @@ struct Parameterization_report
 /// 1. the boundary angles \f$\theta_j\f$ from \f$\alpha\f$ on the boundary edges
 ///    (`compute_boundary_angles()`), checked with the cones against Gauss-Bonnet
 ///    (`check_gauss_bonnet()`);
-/// 2. the conformal solve with angle sums \f$2\pi\f$ at ordinary interior vertices,
-///    \f$2\pi - k\pi\f$ at cones, \f$\theta_j\f$ on the boundary (the `ConformalSolver`);
-/// 3. the cut graph: shortest paths from the cones to the boundary (`compute_cut_graph()`);
+/// 2. the cut graph: shortest paths from the cones to the boundary (`compute_cut_graph()`);
+/// 3. the conformal solve with angle sums \f$2\pi\f$ at ordinary interior vertices,
+///    \f$2\pi - k\pi\f$ at cones, \f$\theta_j\f$ on the boundary (the `ConformalSolver`).
+///    When it fails, or its metric has triangles that violate the triangle inequality (the
+///    angles admit no flat metric on this connectivity; typical for a cone of angle
+///    \f$3\pi\f$ at a vertex of low valence, or for slivers), the solve is repeated on an
+///    intrinsic triangulation of the same vertices kept Delaunay by Ptolemy flips
+///    (Gillespie, Springborn, Crane 2021; Campen et al. 2021). When every edge may flip,
+///    that metric exists for any angles that satisfy Gauss-Bonnet; here the cut and
+///    boundary edges do not flip (the output is the input mesh with its cut), so a triangle
+///    next to them can stay degenerate: the cut is then sought again around such a cut edge,
+///    and one next to the boundary is an error. `Conformal_solve_report::intrinsic_flips`
+///    says whether the flips were needed;
 /// 4. a breadth-first layout of the cut disk with the new lengths, started with one boundary
 ///    edge at its angle \f$\alpha\f$ from the \f$v\f$ axis: by construction every boundary
-///    edge then meets the \f$v\f$ axis at its \f$\alpha\f$;
+///    edge then meets the \f$v\f$ axis at its \f$\alpha\f$. Every corner of the input gets
+///    the position of its vertex in the fan of faces between cut or boundary edges it lies in
+///    (after flips, the input triangles are drawn straight between these positions);
 /// 5. a uniform scaling such that the grid of spacing `grid_spacing()` on the surface has
 ///    spacing 1 in the layout.
 ///
@@ -122,16 +140,17 @@ template <class TriangleMesh, class ConformalSolver = Discrete_conformal_map_sol
 class Quasiisothermic_parameterization
 {
 public:
-  using vertex_descriptor = typename boost::graph_traits<TriangleMesh>::vertex_descriptor;
-  using Cone_type = Cone<vertex_descriptor>;
+  using vertex_descriptor = typename boost::graph_traits<TriangleMesh>::vertex_descriptor; ///< the vertex type
+  using Cone_type = Cone<vertex_descriptor>; ///< a cone at a vertex of the mesh
 
+  /// A parameterization with the grid of `options` and the conformal solver `solver`.
   explicit Quasiisothermic_parameterization(Parameterization_options options = Parameterization_options(),
                                             ConformalSolver solver = ConformalSolver())
     : options_(options), solver_(std::move(solver))
   {}
 
-  ConformalSolver& conformal_solver() { return solver_; }
-  const Parameterization_options& options() const { return options_; }
+  ConformalSolver& conformal_solver() { return solver_; }             ///< the conformal solver
+  const Parameterization_options& options() const { return options_; } ///< the grid options
 
   /// Computes the parameterization.
   ///
@@ -142,17 +161,26 @@ public:
   ///         the corner of `target(h)` in `face(h)`, in grid units (grid lines at integers)
   /// \tparam VertexLogScaleMap a writable property map from vertices to `double`: receives
   ///         \f$u\f$ with \f$|uv(i) - uv(j)| = e^{(u_i+u_j)/2}\,l_{ij}\f$ in the scaled layout
-  ///         (for `projective_weight()`)
+  ///         (for `projective_weight()`); after intrinsic flips this holds on the edges of
+  ///         the intrinsic triangulation, where \f$l_{ij}\f$ are their Ptolemy lengths
   /// \tparam EdgeSeamMap a read-write property map from edges to `bool`: receives the cut graph
   /// \tparam NamedParameters optional `vertex_point_map`
   ///
+  /// \param tm the mesh
+  /// \param alpha the line angles
   /// \param cones interior vertices with their curvature in units of \f$\pi\f$ (at most 1, not 0)
+  /// \param uv receives the layout
+  /// \param log_scale receives the log scale factors
+  /// \param seam receives the cut graph: `true` on its edges
+  /// \param np optional `vertex_point_map`
   ///
   /// \throws std::invalid_argument when the mesh is not a triangulated disk or a cone is
   ///         invalid (boundary vertex, repeated vertex, curvature 0 or above pi);
   ///         `Gauss_bonnet_error` when the cones do not make up the curvature the boundary
-  ///         requires; whatever the `ConformalSolver` throws when it fails
-  ///         (`Conformal_map_error`). Nothing is written to the output maps then.
+  ///         requires; `Conformal_map_error` when the `ConformalSolver` fails on a mesh with
+  ///         edges of zero length, when the intrinsic Delaunay solve fails too (it keeps
+  ///         degenerate triangles next to the edges that may not flip), or when the layout
+  ///         does not close up. Nothing is written to the output maps then.
   template <class EdgeAngleMap, class HalfedgeUVMap, class VertexLogScaleMap, class EdgeSeamMap,
             class NamedParameters = parameters::Default_named_parameters>
   Parameterization_report parameterize(const TriangleMesh& tm, EdgeAngleMap alpha, const std::vector<Cone_type>& cones,
@@ -218,26 +246,107 @@ public:
       report.surface_area += std::sqrt(CGAL::to_double(CGAL::squared_area(a, b, c)));
     }
 
-    // The conformal solve.
+    bool positive_lengths = true;
+    std::vector<double> log_length(ne);
+    for(std::size_t e = 0; e < ne; ++e)
+    {
+      positive_lengths = positive_lengths && length[e] > 0 && std::isfinite(length[e]);
+      log_length[e] = std::log(length[e]);
+    }
+
+    // The conformal solve on the mesh as it is. Where it fails, or ends with triangles that
+    // violate the triangle inequality (then no layout of the new lengths closes up: there is
+    // no flat metric with these angles on this connectivity), solve again on an intrinsic
+    // triangulation kept Delaunay by Ptolemy flips.
     std::vector<double> u(n, 0.0);
-    report.conformal = solver_.solve(tm, boost::make_iterator_property_map(length.begin(), eim),
-                                     boost::make_iterator_property_map(target.begin(), vim),
-                                     boost::make_iterator_property_map(u.begin(), vim));
+    std::string failure;
+    try
+    {
+      report.conformal = solver_.solve(tm, boost::make_iterator_property_map(length.begin(), eim),
+                                       boost::make_iterator_property_map(target.begin(), vim),
+                                       boost::make_iterator_property_map(u.begin(), vim));
+    }
+    catch(const Conformal_map_error& e)
+    {
+      if(!positive_lengths) throw;
+      failure = e.what();
+    }
+    report.conformal.degenerate_triangles_without_flips = report.conformal.degenerate_triangles;
+    const bool need_flips = !failure.empty() || report.conformal.degenerate_triangles > 0;
+
+    // The cut graph: shortest paths from the cones to the boundary. Its edges, like those of
+    // the boundary, do not flip; should a triangle next to a cut edge stay degenerate, the
+    // paths are sought again around that edge.
+    std::vector<char> cut(ne, 0), avoid(ne, 0);
+    internal::Intrinsic_triangulation input_triangulation(mesh, log_length, cut);
+    internal::Intrinsic_triangulation triangulation = input_triangulation;
+    const auto start = std::chrono::steady_clock::now();
+    for(int attempt = 0;; ++attempt)
+    {
+      report.seam_edges = internal::compute_cut_graph_avoiding(tm, cones, boost::make_iterator_property_map(cut.begin(), eim),
+                                                               vpm, avoid);
+      input_triangulation = internal::Intrinsic_triangulation(mesh, log_length, cut);
+      triangulation = input_triangulation;
+      if(!need_flips) break;
+      // From the input metric: the degenerate solution can be arbitrarily far from the flat one.
+      std::fill(u.begin(), u.end(), 0.0);
+      internal::Intrinsic_solve_result flipped;
+      try
+      {
+        flipped = internal::solve_conformal_with_intrinsic_flips<Default_sparse_cholesky_solver_traits>(
+          triangulation, target, u, 1e-10, 100);
+      }
+      catch(const std::runtime_error& e)
+      {
+        throw Conformal_map_error((failure.empty() ? std::string() : failure + "; ") + e.what());
+      }
+      report.conformal.iterations += flipped.iterations;
+      report.conformal.line_search_halvings += flipped.line_search_halvings;
+      report.conformal.factorizations += flipped.factorizations;
+      report.conformal.max_angle_error = flipped.max_angle_error;
+      report.conformal.energy = flipped.energy;
+      report.conformal.degenerate_triangles = flipped.degenerate_triangles;
+      report.conformal.intrinsic_flips = triangulation.flips;
+      if(flipped.degenerate_triangles == 0) break;
+      bool rerouted = false;
+      for(int e : flipped.cut_edges_at_degenerate_triangles)
+        if(!avoid[std::size_t(e)])
+        {
+          avoid[std::size_t(e)] = 1;
+          rerouted = true;
+        }
+      if(!rerouted || attempt == 3)
+        throw Conformal_map_error(
+          "the discrete conformal map has no flat metric with these angles even with intrinsic Delaunay flips: " +
+          std::to_string(flipped.degenerate_triangles) + " triangles stay degenerate next to " +
+          std::to_string(flipped.boundary_edges_at_degenerate_triangles) + " boundary and " +
+          std::to_string(flipped.cut_edges_at_degenerate_triangles.size()) + " cut edges, which may not flip");
+    }
+    if(need_flips)
+    {
+      report.conformal.solver += (report.conformal.solver.empty() ? "" : ", then ");
+      report.conformal.solver += "intrinsic Delaunay (Ptolemy flips)";
+      report.conformal.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
     double mean_u = 0;
     for(double x : u) mean_u += x / double(n);
     for(double& x : u) x -= mean_u;
 
-    // The cut graph and the layout of the cut disk.
-    std::vector<char> cut(ne, 0);
-    report.seam_edges = compute_cut_graph(tm, cones, boost::make_iterator_property_map(cut.begin(), eim),
-                                          parameters::vertex_point_map(vpm));
-    std::vector<std::array<std::array<double, 2>, 3>> corner;
-    lay_out(mesh, length, u, cut, alpha, corner);
+    // The layout of the cut disk, started with the first boundary edge at its alpha; the
+    // corners of the input take the positions of their wedges.
+    int start_edge = -1;
+    for(std::size_t f = 0; f < nf && start_edge < 0; ++f)
+      for(int k = 0; k < 3 && start_edge < 0; ++k)
+        if(mesh.across[f][k][0] < 0) start_edge = mesh.opposite_edge[f][(k + 1) % 3];
+    std::vector<std::array<std::array<double, 2>, 3>> flat_corner, corner;
+    internal::lay_out_intrinsic(triangulation, u, start_edge, get(alpha, mesh.edge_handles[std::size_t(start_edge)]),
+                                flat_corner);
+    const double closure = internal::corners_by_wedge(input_triangulation, triangulation, flat_corner, corner);
 
     // Scale to grid units.
     report.grid_spacing = grid_spacing(report.surface_area, report.mean_edge_length, options_);
     double flat_area = 0;
-    for(std::size_t f = 0; f < nf; ++f) flat_area += std::abs(signed_area(corner[f]));
+    for(const auto& c : flat_corner) flat_area += std::abs(signed_area(c));
     const double cells = report.surface_area / (report.grid_spacing * report.grid_spacing);
     report.layout_scale = std::sqrt(cells / flat_area);
     for(auto& c : corner)
@@ -253,6 +362,10 @@ public:
       if(!(a > 0)) ++report.flipped_triangles;
     }
     const double shift = std::log(report.layout_scale); // lengths scale by exp(shift)
+    report.max_layout_closure_error = closure * report.layout_scale;
+    if(!(report.max_layout_closure_error <= 1e-6 * std::sqrt(std::max(1.0, report.parameter_area))))
+      throw Conformal_map_error("the layout does not close up around the vertices (corners of one vertex differ by " +
+                                std::to_string(report.max_layout_closure_error) + " grid units)");
 
     // Boundary alignment, then the output maps.
     for(std::size_t f = 0; f < nf; ++f)
@@ -284,77 +397,9 @@ private:
     return 0.5 * ((c[1][0] - c[0][0]) * (c[2][1] - c[0][1]) - (c[1][1] - c[0][1]) * (c[2][0] - c[0][0]));
   }
 
-  // Breadth-first layout of the disk cut along `cut`, with the lengths exp((u_i+u_j)/2) l_ij.
-  // The first face is the one of the first boundary edge, placed at its alpha.
-  template <class EdgeAngleMap>
-  static void lay_out(const internal::Corner_table<TriangleMesh>& mesh, const std::vector<double>& length,
-                      const std::vector<double>& u, const std::vector<char>& cut, EdgeAngleMap alpha,
-                      std::vector<std::array<std::array<double, 2>, 3>>& corner)
-  {
-    const std::size_t nf = mesh.number_of_faces();
-    std::vector<double> new_length(length.size());
-    for(std::size_t e = 0; e < length.size(); ++e)
-      new_length[e] = length[e] * std::exp(0.5 * (u[mesh.edge_vertices[e][0]] + u[mesh.edge_vertices[e][1]]));
-    corner.assign(nf, {});
-    std::vector<char> placed(nf, 0);
-
-    // Places corner (k+1) of f from corners (k+2) = a and k = b (a -> b -> c counterclockwise).
-    auto place_third = [&](std::size_t f, int k) {
-      const int a = (k + 2) % 3, b = k, c = (k + 1) % 3;
-      std::array<double, 3> l{new_length[mesh.opposite_edge[f][0]], new_length[mesh.opposite_edge[f][1]],
-                              new_length[mesh.opposite_edge[f][2]]};
-      std::array<double, 3> angle, cot;
-      internal::triangle_angles_from_lengths(l, angle, cot);
-      const double ratio = l[b] / l[c]; // |ac| / |ab|
-      const double dx = corner[f][b][0] - corner[f][a][0], dy = corner[f][b][1] - corner[f][a][1];
-      const double cs = std::cos(angle[a]), sn = std::sin(angle[a]);
-      corner[f][c] = {corner[f][a][0] + ratio * (cs * dx - sn * dy), corner[f][a][1] + ratio * (sn * dx + cs * dy)};
-    };
-
-    std::size_t start_face = nf;
-    int start_k = 0;
-    for(std::size_t f = 0; f < nf && start_face == nf; ++f)
-      for(int k = 0; k < 3; ++k)
-        if(mesh.across[f][k][0] < 0)
-        {
-          start_face = f;
-          start_k = k;
-          break;
-        }
-    // Halfedge start_k runs from corner (k+2) to corner k; in the plane it makes the angle
-    // alpha with the v axis: direction (sin alpha, cos alpha).
-    {
-      const std::size_t f = start_face;
-      const int k = start_k;
-      const double a = get(alpha, mesh.edge_handles[mesh.opposite_edge[f][(k + 1) % 3]]);
-      const double l = new_length[mesh.opposite_edge[f][(k + 1) % 3]];
-      corner[f][(k + 2) % 3] = {0, 0};
-      corner[f][k] = {l * std::sin(a), l * std::cos(a)};
-      place_third(f, k);
-      placed[f] = 1;
-    }
-    std::deque<std::size_t> queue{start_face};
-    while(!queue.empty())
-    {
-      const std::size_t f = queue.front();
-      queue.pop_front();
-      for(int k = 0; k < 3; ++k)
-      {
-        const int g = mesh.across[f][k][0], m = mesh.across[f][k][1];
-        if(g < 0 || placed[g] || cut[mesh.opposite_edge[f][(k + 1) % 3]]) continue;
-        // The other side of halfedge k of f is halfedge m of g: it runs from corner k of f
-        // (corner m+2 of g) to corner k+2 of f (corner m of g).
-        corner[g][(m + 2) % 3] = corner[f][k];
-        corner[g][m] = corner[f][(k + 2) % 3];
-        place_third(std::size_t(g), m);
-        placed[g] = 1;
-        queue.push_back(std::size_t(g));
-      }
-    }
-  }
-
   Parameterization_options options_;
   ConformalSolver solver_;
+
 };
 
 } // namespace Quasiisothermic_layout

@@ -25,29 +25,18 @@
 namespace CGAL {
 namespace Quasiisothermic_layout {
 
-/// \ingroup PkgQuasiisothermicLayoutRef
-///
-/// Marks the cut graph of a disk with cones: for every cone, the shortest edge path (Dijkstra
-/// on the edge lengths) to the boundary. All paths come from one shortest-path forest rooted
-/// at the boundary, so their union is a forest attached to the boundary, and the mesh cut
-/// along it is again a disk on which a flat metric with cones has a layout.
-///
-/// \tparam TriangleMesh a model of `FaceListGraph` and `EdgeListGraph` with a boundary
-/// \tparam EdgeSeamMap a read-write property map from edges to `bool` (or `char`); every edge is written
-/// \tparam NamedParameters optional `vertex_point_map`
-///
-/// \returns the number of cut edges
-/// \throws std::invalid_argument when a cone is not connected to the boundary
-template <class TriangleMesh, class EdgeSeamMap, class NamedParameters = parameters::Default_named_parameters>
-std::size_t compute_cut_graph(const TriangleMesh& tm,
-                              const std::vector<Cone<typename boost::graph_traits<TriangleMesh>::vertex_descriptor>>& cones,
-                              EdgeSeamMap seam, const NamedParameters& np = parameters::default_values())
+namespace internal {
+
+// `compute_cut_graph()` below, where the edges with `avoid[edge index]` set count as a hundred
+// times longer, so that the paths go around them where they can.
+template <class TriangleMesh, class EdgeSeamMap, class VertexPointMap>
+std::size_t compute_cut_graph_avoiding(const TriangleMesh& tm,
+                                       const std::vector<Cone<typename boost::graph_traits<TriangleMesh>::vertex_descriptor>>& cones,
+                                       EdgeSeamMap seam, VertexPointMap vpm, const std::vector<char>& avoid)
 {
-  using parameters::choose_parameter;
-  using parameters::get_parameter;
   using halfedge_descriptor = typename boost::graph_traits<TriangleMesh>::halfedge_descriptor;
-  const auto vpm = choose_parameter(get_parameter(np, internal_np::vertex_point), get_const_property_map(vertex_point, tm));
   const auto vim = CGAL::get_initialized_vertex_index_map(tm);
+  const auto eim = CGAL::get_initialized_edge_index_map(tm);
 
   for(auto e : edges(tm)) put(seam, e, false);
   if(cones.empty()) return 0;
@@ -71,7 +60,8 @@ std::size_t compute_cut_graph(const TriangleMesh& tm,
     const double dx = CGAL::to_double(q.x()) - CGAL::to_double(p.x()),
                  dy = CGAL::to_double(q.y()) - CGAL::to_double(p.y()),
                  dz = CGAL::to_double(q.z()) - CGAL::to_double(p.z());
-    return std::sqrt(dx * dx + dy * dy + dz * dz);
+    const std::size_t e = get(eim, edge(h, tm));
+    return std::sqrt(dx * dx + dy * dy + dz * dz) * (e < avoid.size() && avoid[e] ? 100.0 : 1.0);
   };
   while(!queue.empty())
   {
@@ -109,6 +99,32 @@ std::size_t compute_cut_graph(const TriangleMesh& tm,
     }
   }
   return count;
+}
+
+} // namespace internal
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
+/// Marks the cut graph of a disk with cones: for every cone, the shortest edge path (Dijkstra
+/// on the edge lengths) to the boundary. All paths come from one shortest-path forest rooted
+/// at the boundary, so their union is a forest attached to the boundary, and the mesh cut
+/// along it is again a disk on which a flat metric with cones has a layout.
+///
+/// \tparam TriangleMesh a model of `FaceListGraph` and `EdgeListGraph` with a boundary
+/// \tparam EdgeSeamMap a read-write property map from edges to `bool` (or `char`); every edge is written
+/// \tparam NamedParameters optional `vertex_point_map`
+///
+/// \returns the number of cut edges
+/// \throws std::invalid_argument when a cone is not connected to the boundary
+template <class TriangleMesh, class EdgeSeamMap, class NamedParameters = parameters::Default_named_parameters>
+std::size_t compute_cut_graph(const TriangleMesh& tm,
+                              const std::vector<Cone<typename boost::graph_traits<TriangleMesh>::vertex_descriptor>>& cones,
+                              EdgeSeamMap seam, const NamedParameters& np = parameters::default_values())
+{
+  using parameters::choose_parameter;
+  using parameters::get_parameter;
+  const auto vpm = choose_parameter(get_parameter(np, internal_np::vertex_point), get_const_property_map(vertex_point, tm));
+  return internal::compute_cut_graph_avoiding(tm, cones, seam, vpm, std::vector<char>());
 }
 
 } // namespace Quasiisothermic_layout

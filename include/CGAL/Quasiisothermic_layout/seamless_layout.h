@@ -43,12 +43,14 @@ namespace Quasiisothermic_layout {
 /// about 0.002 rad to the mean modulus, 100 about 0.0003; beyond that the system gets stiff.)
 struct Seamless_layout_parameters
 {
-  double rotation_weight = 100.0;
-  double scale_weight = 0.1;
+  double rotation_weight = 100.0; ///< weight of the rotation of a triangle
+  double scale_weight = 0.1;      ///< weight of its change of scale
   /// The cones are put on the combination of admissible half-integer points (four
   /// candidates per cone) of least energy when there are at most this many combinations,
   /// else greedily, the cone nearest to an admissible point first.
   std::size_t max_rounding_combinations = 4096;
+  /// At most this many re-solves with larger weights on the triangles the correction folds.
+  std::size_t max_unfolding_rounds = 8;
 };
 
 /// \ingroup PkgQuasiisothermicLayoutRef
@@ -63,7 +65,8 @@ struct Seamless_layout_report
   /// Largest seam defect before and after: over every cut edge and both its endpoints, the
   /// distance between the coordinates of one side and the image of the other side under the
   /// nearest map "rotation by a multiple of pi/2, then an integer translation".
-  double max_seam_defect_before = 0, max_seam_defect = 0;
+  double max_seam_defect_before = 0;
+  double max_seam_defect = 0; ///< the seam defect after the correction: round-off
   double max_rotation_defect_before = 0; ///< largest deviation of a transition's rotation from k pi/2 (radians)
   double max_cone_offset = 0;   ///< largest distance of a cone from its half-integer point after the correction
   /// Largest change of direction of a boundary edge (radians): they are kept fixed.
@@ -73,10 +76,15 @@ struct Seamless_layout_report
   /// Conformal distortion added, the modulus of the Beltrami coefficient
   /// \f$|\mu| = (\sigma_1-\sigma_2)/(\sigma_1+\sigma_2)\f$ of the correction per triangle:
   /// area-weighted mean and max.
-  double mean_conformal_distortion = 0, max_conformal_distortion = 0;
+  double mean_conformal_distortion = 0;
+  double max_conformal_distortion = 0; ///< the largest \f$|\mu|\f$ of a triangle
   double max_rotation = 0;      ///< largest rotation of a triangle by the correction (radians)
-  double min_scale = 1, max_scale = 1; ///< extreme scale changes of a triangle
-  std::size_t flipped_triangles_before = 0, flipped_triangles = 0;
+  double min_scale = 1; ///< the smallest scale change of a triangle
+  double max_scale = 1; ///< the largest scale change of a triangle
+  std::size_t flipped_triangles_before = 0; ///< triangles of non-positive area before the correction
+  std::size_t flipped_triangles = 0;        ///< the same after
+  /// Re-solves with larger weights on folded triangles (see `Seamless_layout_parameters`).
+  std::size_t unfolding_rounds = 0;
 };
 
 namespace internal {
@@ -218,10 +226,16 @@ struct Seam_crossing
 ///         units; the corners of one wedge must agree
 /// \tparam EdgeSeamMap a readable property map from edges to `bool`: the cut graph
 ///
+/// \param tm the mesh
+/// \param uv the layout, corrected in place
+/// \param seam the cut graph (`true` on its edges)
 /// \param cones the cones of the layout (interior vertices on the cut graph)
+/// \param parameters the weights of the distortion
 ///
 /// \throws std::invalid_argument when the corner coordinates do not match the cut graph, a
-///         cone is not on it, or a transition is not a rotation by a multiple of pi/2
+///         cone is not on it, or a transition is not a rotation by a multiple of pi/2;
+///         std::runtime_error when the system cannot be solved or the rounded integer
+///         constraints are inconsistent (the grid would stay discontinuous across the cut)
 template <class TriangleMesh, class HalfedgeUVMap, class EdgeSeamMap>
 Seamless_layout_report
 make_seamless(const TriangleMesh& tm, HalfedgeUVMap uv, EdgeSeamMap seam,
@@ -416,480 +430,533 @@ make_seamless(const TriangleMesh& tm, HalfedgeUVMap uv, EdgeSeamMap seam,
 
   // Energy: per face, area * (|anti|^2 + w_r rot^2 + w_s (scale - 1)^2), with the Jacobian
   // J = sum_k w_k grad_k^T; anti = ((a-d)/2, (b+c)/2), rot = (c-b)/2, scale = (a+d)/2.
-  const std::size_t nt = std::size_t(chains);
-  const std::size_t n = 2 * nw + 2 * nt;
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(36 * face_data.size() + 2 * nw);
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(Eigen::Index(n));
-  double total_area = 0;
+  // The correction minimises a quadratic distortion, which does not prevent folds: where it
+  // folds triangles that are unfolded in the input (typically the small triangles around a
+  // -pi cone, whose layout scale goes to zero at the cone, when the cone moves to its
+  // half-integer point), the weights of those triangles and of their neighbours grow
+  // tenfold and the correction is solved again.
+  std::vector<double> face_weight(face_data.size(), 1.0);
+  std::vector<Vec> corrected;
+  for(std::size_t round = 0;; ++round)
   {
-    const double weights[4] = {1.0, 1.0, parameters.rotation_weight, parameters.scale_weight};
-    const double targets[4] = {0, 0, 0, 1};
-    for(const Face_data& d : face_data)
+    report.cones = 0;
+    report.rounded_translations = 0;
+    report.boundary_directions_exact = true;
+    const std::size_t nt = std::size_t(chains);
+    const std::size_t n = 2 * nw + 2 * nt;
+    std::vector<Eigen::Triplet<double>> triplets;
+    triplets.reserve(36 * face_data.size() + 2 * nw);
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(Eigen::Index(n));
+    double total_area = 0;
     {
-      const double A = std::abs(d.area);
-      total_area += A;
-      // Coefficients of the four forms on the six unknowns (u0, v0, u1, v1, u2, v2).
-      double L[4][6];
-      for(int k = 0; k < 3; ++k)
+      const double weights[4] = {1.0, 1.0, parameters.rotation_weight, parameters.scale_weight};
+      const double targets[4] = {0, 0, 0, 1};
+      for(std::size_t f = 0; f < face_data.size(); ++f)
       {
-        const double gx = d.gradient[k].x(), gy = d.gradient[k].y();
-        // a = sum u_k gx, b = sum u_k gy, c = sum v_k gx, d = sum v_k gy
-        L[0][2 * k] = 0.5 * gx;  L[0][2 * k + 1] = -0.5 * gy; // (a - d)/2
-        L[1][2 * k] = 0.5 * gy;  L[1][2 * k + 1] = 0.5 * gx;  // (b + c)/2
-        L[2][2 * k] = -0.5 * gy; L[2][2 * k + 1] = 0.5 * gx;  // (c - b)/2
-        L[3][2 * k] = 0.5 * gx;  L[3][2 * k + 1] = 0.5 * gy;  // (a + d)/2
-      }
-      double local[6][6] = {};
-      for(int q = 0; q < 4; ++q)
-        for(int i = 0; i < 6; ++i)
+        const Face_data& d = face_data[f];
+        const double A = std::abs(d.area) * face_weight[f];
+        total_area += A;
+        // Coefficients of the four forms on the six unknowns (u0, v0, u1, v1, u2, v2).
+        double L[4][6];
+        for(int k = 0; k < 3; ++k)
         {
-          rhs[2 * d.wedge[i / 2] + i % 2] += 2 * A * weights[q] * targets[q] * L[q][i];
-          for(int j = 0; j < 6; ++j) local[i][j] += 2 * A * weights[q] * L[q][i] * L[q][j];
+          const double gx = d.gradient[k].x(), gy = d.gradient[k].y();
+          // a = sum u_k gx, b = sum u_k gy, c = sum v_k gx, d = sum v_k gy
+          L[0][2 * k] = 0.5 * gx;  L[0][2 * k + 1] = -0.5 * gy; // (a - d)/2
+          L[1][2 * k] = 0.5 * gy;  L[1][2 * k + 1] = 0.5 * gx;  // (b + c)/2
+          L[2][2 * k] = -0.5 * gy; L[2][2 * k + 1] = 0.5 * gx;  // (c - b)/2
+          L[3][2 * k] = 0.5 * gx;  L[3][2 * k + 1] = 0.5 * gy;  // (a + d)/2
         }
-      for(int i = 0; i < 6; ++i)
-        for(int j = 0; j < 6; ++j) triplets.emplace_back(2 * d.wedge[i / 2] + i % 2, 2 * d.wedge[j / 2] + j % 2, local[i][j]);
+        double local[6][6] = {};
+        for(int q = 0; q < 4; ++q)
+          for(int i = 0; i < 6; ++i)
+          {
+            rhs[2 * d.wedge[i / 2] + i % 2] += 2 * A * weights[q] * targets[q] * L[q][i];
+            for(int j = 0; j < 6; ++j) local[i][j] += 2 * A * weights[q] * L[q][i] * L[q][j];
+          }
+        for(int i = 0; i < 6; ++i)
+          for(int j = 0; j < 6; ++j) triplets.emplace_back(2 * d.wedge[i / 2] + i % 2, 2 * d.wedge[j / 2] + j % 2, local[i][j]);
+      }
     }
-  }
-  // The energy does not see translations; a gauge row below fixes them, and a tiny pull
-  // towards the input keeps the system regular should the cut disconnect the mesh.
-  double diagonal_scale = 0;
-  for(const auto& t : triplets)
-    if(t.row() == t.col()) diagonal_scale = std::max(diagonal_scale, std::abs(t.value()));
-  if(!(diagonal_scale > 0)) diagonal_scale = 1;
-  for(std::size_t w = 0; w < nw; ++w)
-    for(int i = 0; i < 2; ++i)
-    {
-      triplets.emplace_back(int(2 * w + i), int(2 * w + i), 1e-12 * diagonal_scale);
-      rhs[Eigen::Index(2 * w + i)] += 1e-12 * diagonal_scale * old[w][i];
-    }
+    // The energy does not see translations; a gauge row below fixes them, and a tiny pull
+    // towards the input keeps the system regular should the cut disconnect the mesh.
+    double diagonal_scale = 0;
+    for(const auto& t : triplets)
+      if(t.row() == t.col()) diagonal_scale = std::max(diagonal_scale, std::abs(t.value()));
+    if(!(diagonal_scale > 0)) diagonal_scale = 1;
+    for(std::size_t w = 0; w < nw; ++w)
+      for(int i = 0; i < 2; ++i)
+      {
+        triplets.emplace_back(int(2 * w + i), int(2 * w + i), 1e-12 * diagonal_scale);
+        rhs[Eigen::Index(2 * w + i)] += 1e-12 * diagonal_scale * old[w][i];
+      }
 
-  // Constraints: transitions, boundary directions.
-  struct Row
-  {
-    std::vector<std::pair<int, double>> terms;
-  };
-  std::vector<Row> rows;
-  std::vector<double> row_value; // right sides: zero but for the gauge
-  for(int i = 0; i < 2; ++i)
-  {
-    // Gauge: one wedge stays (a sparse row); the rounding below translates freely.
-    Row row;
-    row.terms.push_back({i, 1.0});
-    rows.push_back(row);
-    row_value.push_back(old[0][i]);
-  }
-  for(const internal::Seam_crossing& s : crossings)
-  {
-    // second - R first - t = 0, per coordinate. R = rotation by k quarter turns.
-    const int k = chain_turns[s.chain];
-    const int t = int(2 * nw) + 2 * s.chain;
-    // R first: (x, y) -> k=1: (-y, x); k=2: (-x, -y); k=3: (y, -x)
-    const int fx = 2 * s.first, fy = 2 * s.first + 1;
-    std::array<std::pair<int, double>, 2> r0, r1; // row 0: x-component of R first; row 1: y
-    switch(k)
+    // Constraints: transitions, boundary directions.
+    struct Row
     {
-    case 1: r0 = {{{fy, -1.0}, {fx, 0.0}}}; r1 = {{{fx, 1.0}, {fy, 0.0}}}; break;
-    case 2: r0 = {{{fx, -1.0}, {fy, 0.0}}}; r1 = {{{fy, -1.0}, {fx, 0.0}}}; break;
-    case 3: r0 = {{{fy, 1.0}, {fx, 0.0}}}; r1 = {{{fx, -1.0}, {fy, 0.0}}}; break;
-    default: r0 = {{{fx, 1.0}, {fy, 0.0}}}; r1 = {{{fy, 1.0}, {fx, 0.0}}}; break;
-    }
+      std::vector<std::pair<int, double>> terms;
+    };
+    std::vector<Row> rows;
+    std::vector<double> row_value; // right sides: zero but for the gauge
     for(int i = 0; i < 2; ++i)
     {
+      // Gauge: one wedge stays (a sparse row); the rounding below translates freely.
       Row row;
-      row.terms.push_back({2 * s.second + i, 1.0});
-      for(const auto& term : (i == 0 ? r0 : r1))
-        if(term.second != 0) row.terms.push_back({term.first, -term.second});
-      row.terms.push_back({t + i, -1.0});
+      row.terms.push_back({i, 1.0});
+      rows.push_back(row);
+      row_value.push_back(old[0][i]);
+    }
+    for(const internal::Seam_crossing& s : crossings)
+    {
+      // second - R first - t = 0, per coordinate. R = rotation by k quarter turns.
+      const int k = chain_turns[s.chain];
+      const int t = int(2 * nw) + 2 * s.chain;
+      // R first: (x, y) -> k=1: (-y, x); k=2: (-x, -y); k=3: (y, -x)
+      const int fx = 2 * s.first, fy = 2 * s.first + 1;
+      std::array<std::pair<int, double>, 2> r0, r1; // row 0: x-component of R first; row 1: y
+      switch(k)
+      {
+      case 1: r0 = {{{fy, -1.0}, {fx, 0.0}}}; r1 = {{{fx, 1.0}, {fy, 0.0}}}; break;
+      case 2: r0 = {{{fx, -1.0}, {fy, 0.0}}}; r1 = {{{fy, -1.0}, {fx, 0.0}}}; break;
+      case 3: r0 = {{{fy, 1.0}, {fx, 0.0}}}; r1 = {{{fx, -1.0}, {fy, 0.0}}}; break;
+      default: r0 = {{{fx, 1.0}, {fy, 0.0}}}; r1 = {{{fy, 1.0}, {fx, 0.0}}}; break;
+      }
+      for(int i = 0; i < 2; ++i)
+      {
+        Row row;
+        row.terms.push_back({2 * s.second + i, 1.0});
+        for(const auto& term : (i == 0 ? r0 : r1))
+          if(term.second != 0) row.terms.push_back({term.first, -term.second});
+        row.terms.push_back({t + i, -1.0});
+        rows.push_back(row);
+        row_value.push_back(0);
+      }
+    }
+    struct Boundary_edge
+    {
+      int from, to;
+      Vec direction;
+    };
+    std::vector<Boundary_edge> boundary_edges;
+    for(auto h : halfedges(tm))
+    {
+      if(is_border(h, tm) || !is_border(opposite(h, tm), tm)) continue;
+      Boundary_edge b{wedge_of(prev(h, tm)), wedge_of(h), Vec::Zero()};
+      b.direction = (old[b.to] - old[b.from]).normalized();
+      boundary_edges.push_back(b);
+    }
+    const std::size_t transition_rows = rows.size();
+    for(const Boundary_edge& b : boundary_edges)
+    {
+      // cross(to - from, direction) = 0
+      Row row;
+      row.terms = {{2 * b.to, b.direction.y()},
+                   {2 * b.to + 1, -b.direction.x()},
+                   {2 * b.from, -b.direction.y()},
+                   {2 * b.from + 1, b.direction.x()}};
       rows.push_back(row);
       row_value.push_back(0);
     }
-  }
-  struct Boundary_edge
-  {
-    int from, to;
-    Vec direction;
-  };
-  std::vector<Boundary_edge> boundary_edges;
-  for(auto h : halfedges(tm))
-  {
-    if(is_border(h, tm) || !is_border(opposite(h, tm), tm)) continue;
-    Boundary_edge b{wedge_of(prev(h, tm)), wedge_of(h), Vec::Zero()};
-    b.direction = (old[b.to] - old[b.from]).normalized();
-    boundary_edges.push_back(b);
-  }
-  const std::size_t transition_rows = rows.size();
-  for(const Boundary_edge& b : boundary_edges)
-  {
-    // cross(to - from, direction) = 0
-    Row row;
-    row.terms = {{2 * b.to, b.direction.y()},
-                 {2 * b.to + 1, -b.direction.x()},
-                 {2 * b.from, -b.direction.y()},
-                 {2 * b.from + 1, b.direction.x()}};
-    rows.push_back(row);
-    row_value.push_back(0);
-  }
 
-  // The KKT system [H C^T; C 0]. It is factorised as the quasi-definite matrix
-  // [H + e I, C^T; C, -d I] by a sparse LDL^T, with tiny e and d, and every solution is
-  // refined against the exact system. Should that not converge, a sparse LU of the exact
-  // system; should that fail too (dependent rows: a boundary straight between two cut
-  // ends), the boundary rows become a stiff penalty.
-  Eigen::SparseMatrix<double> K, K_regular;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
-  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-  bool use_lu = false;
-  Eigen::SparseMatrix<double> H(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-  H.setFromTriplets(triplets.begin(), triplets.end());
-  triplets = std::vector<Eigen::Triplet<double>>(); // release
-  auto assemble = [&](std::size_t exact_rows, double penalty) {
-    std::vector<Eigen::Triplet<double>> all;
-    all.reserve(std::size_t(H.nonZeros()) + 4 * rows.size() * 4 + n);
-    for(Eigen::Index k = 0; k < H.outerSize(); ++k)
-      for(Eigen::SparseMatrix<double>::InnerIterator it(H, k); it; ++it)
-        all.emplace_back(int(it.row()), int(it.col()), it.value());
-    const int m = int(n);
-    for(std::size_t r = 0; r < rows.size(); ++r)
-    {
-      if(r < exact_rows)
-        for(const auto& [column, value] : rows[r].terms)
-        {
-          all.emplace_back(m + int(r), column, value);
-          all.emplace_back(column, m + int(r), value);
-        }
-      else
-        for(const auto& [ci, vi] : rows[r].terms)
-          for(const auto& [cj, vj] : rows[r].terms) all.emplace_back(ci, cj, penalty * vi * vj);
-    }
-    const int size = m + int(exact_rows);
-    K.resize(size, size);
-    K.setFromTriplets(all.begin(), all.end());
-    K.makeCompressed();
-    Eigen::SparseMatrix<double> D(size, size);
-    std::vector<Eigen::Triplet<double>> diagonal;
-    for(int i = int(2 * nw); i < size; ++i)
-      diagonal.emplace_back(i, i, i < m ? 1e-8 * diagonal_scale : -1e-8 / diagonal_scale);
-    D.setFromTriplets(diagonal.begin(), diagonal.end());
-    K_regular = K + D;
-  };
-  // Solutions for several right sides at once, refined against the exact system.
-  auto refined = [&](const auto& factor, const Eigen::MatrixXd& right, double& residual) {
-    Eigen::MatrixXd x = factor.solve(right);
-    auto relative_residual = [&](const Eigen::MatrixXd& y) {
-      double worst = 0;
-      const Eigen::MatrixXd r = right - K * y;
-      for(Eigen::Index j = 0; j < right.cols(); ++j)
-        worst = std::max(worst, r.col(j).lpNorm<Eigen::Infinity>() /
-                                  std::max(1e-300, right.col(j).lpNorm<Eigen::Infinity>()));
-      return worst;
-    };
-    residual = relative_residual(x);
-    for(int step = 0; step < 20 && residual > 1e-13; ++step)
-    {
-      x += factor.solve(Eigen::MatrixXd(right - K * x));
-      const double next = relative_residual(x);
-      if(!(next < 0.5 * residual))
+    // The KKT system [H C^T; C 0]. It is factorised as the quasi-definite matrix
+    // [H + e I, C^T; C, -d I] by a sparse LDL^T, with tiny e and d, and every solution is
+    // refined against the exact system. Should that not converge, a sparse LU of the exact
+    // system; should that fail too (dependent rows: a boundary straight between two cut
+    // ends), the boundary rows become a stiff penalty.
+    Eigen::SparseMatrix<double> K, K_regular;
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
+    Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+    bool use_lu = false;
+    Eigen::SparseMatrix<double> H(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    H.setFromTriplets(triplets.begin(), triplets.end());
+    triplets = std::vector<Eigen::Triplet<double>>(); // release
+    auto assemble = [&](std::size_t exact_rows, double penalty) {
+      std::vector<Eigen::Triplet<double>> all;
+      all.reserve(std::size_t(H.nonZeros()) + 4 * rows.size() * 4 + n);
+      for(Eigen::Index k = 0; k < H.outerSize(); ++k)
+        for(Eigen::SparseMatrix<double>::InnerIterator it(H, k); it; ++it)
+          all.emplace_back(int(it.row()), int(it.col()), it.value());
+      const int m = int(n);
+      for(std::size_t r = 0; r < rows.size(); ++r)
       {
-        residual = std::min(residual, next);
-        break;
+        if(r < exact_rows)
+          for(const auto& [column, value] : rows[r].terms)
+          {
+            all.emplace_back(m + int(r), column, value);
+            all.emplace_back(column, m + int(r), value);
+          }
+        else
+          for(const auto& [ci, vi] : rows[r].terms)
+            for(const auto& [cj, vj] : rows[r].terms) all.emplace_back(ci, cj, penalty * vi * vj);
       }
-      residual = next;
-    }
-    return x;
-  };
-  auto solve_block = [&](const Eigen::MatrixXd& right) -> Eigen::MatrixXd {
-    double residual = 0;
-    if(!use_lu)
-    {
-      Eigen::MatrixXd x = refined(ldlt, right, residual);
-      if(residual < 1e-10) return x;
-      use_lu = true; // the LDL^T is not accurate enough for this system
-      lu.compute(K);
-      if(lu.info() != Eigen::Success) throw std::runtime_error("the seamless correction cannot be solved");
-    }
-    return refined(lu, right, residual);
-  };
-  auto solve = [&](const Eigen::VectorXd& right) -> Eigen::VectorXd { return solve_block(right).col(0); };
-  auto factorise = [&](std::size_t exact_rows, double penalty) {
-    assemble(exact_rows, penalty);
-    use_lu = false;
-    ldlt.compute(K_regular);
-    if(ldlt.info() == Eigen::Success) return true;
-    use_lu = true;
-    lu.compute(K);
-    return lu.info() == Eigen::Success;
-  };
-  std::size_t exact_rows = rows.size();
-  if(!factorise(exact_rows, 0))
-  {
-    report.boundary_directions_exact = false;
-    exact_rows = transition_rows;
-    if(!factorise(exact_rows, 1e6 * total_area / double(std::max<std::size_t>(1, boundary_edges.size()))))
-      throw std::runtime_error("the seamless correction cannot be solved: its constraints are inconsistent");
-  }
-  const Eigen::Index size = K.rows();
-  Eigen::VectorXd b = Eigen::VectorXd::Zero(size);
-  b.head(Eigen::Index(n)) = rhs;
-  for(std::size_t r = 0; r < exact_rows; ++r) b[Eigen::Index(n + r)] = row_value[r];
-  const Eigen::VectorXd base = solve(b);
-
-  // Integer targets, each a pair of unknowns: a cone's wedge on a half-integer point, a
-  // translation on an integer vector. A translation of the whole layout by g costs nothing
-  // and moves a cone by g and a translation of rotation R by (I - R) g: it is solved for with
-  // the fixed values. With the fixed unknowns G x = tau - Gamma g, the solution is
-  // x0 - Y S^{-1} h with Y = K^{-1} G^T, S = G Y, h = G x0 - tau + Gamma g, and the energy
-  // grows by h^T S^{-1} h / 2, which g minimises.
-  struct Target
-  {
-    int column;     // the first of two consecutive unknowns
-    int parity;     // cone: the parity of 2c; -1: a translation
-    Eigen::Matrix2d gamma;
-  };
-  std::vector<Target> cone_targets, translation_targets;
-  for(const auto& [v, k] : cone_curvature)
-  {
-    if(on_border[v]) throw std::invalid_argument("cone at vertex " + std::to_string(v) + " is on the boundary");
-    if(cut_edges_at[v].empty())
-      throw std::invalid_argument("cone at vertex " + std::to_string(v) + " is not on the cut graph");
-    if(k % 2 == 0) continue; // a multiple of 2 pi: the transitions around it are translations
-    int wedge = -1;
-    for(std::size_t w = 0; w < nw && wedge < 0; ++w)
-      if(cut.wedge_vertex[w] == v) wedge = int(w);
-    // +pi: an edge midpoint; -pi: a cell centre or a grid vertex.
-    cone_targets.push_back({2 * wedge, k > 0 ? 1 : 0, Eigen::Matrix2d::Identity()});
-    ++report.cones;
-  }
-  for(int c = 0; c < chains; ++c)
-  {
-    Eigen::Matrix2d R;
-    R.col(0) = internal::rotate_quarter_turns(chain_turns[c], Vec(1, 0));
-    R.col(1) = internal::rotate_quarter_turns(chain_turns[c], Vec(0, 1));
-    translation_targets.push_back({int(2 * nw) + 2 * c, -1, Eigen::Matrix2d::Identity() - R});
-  }
-
-  std::map<int, Eigen::VectorXd> response; // K^{-1} e_column
-  auto response_of = [&](int column) -> const Eigen::VectorXd& {
-    auto it = response.find(column);
-    if(it == response.end())
-    {
-      Eigen::VectorXd e = Eigen::VectorXd::Zero(size);
-      e[column] = 1;
-      it = response.emplace(column, solve(e)).first;
-    }
-    return it->second;
-  };
-  if(!cone_targets.empty())
-  {
-    // The responses to the cone coordinates, in one block.
-    Eigen::MatrixXd unit = Eigen::MatrixXd::Zero(size, Eigen::Index(2 * cone_targets.size()));
-    for(std::size_t i = 0; i < 2 * cone_targets.size(); ++i) unit(cone_targets[i / 2].column + int(i % 2), Eigen::Index(i)) = 1;
-    const Eigen::MatrixXd y = solve_block(unit);
-    for(std::size_t i = 0; i < 2 * cone_targets.size(); ++i)
-      response.emplace(cone_targets[i / 2].column + int(i % 2), y.col(Eigen::Index(i)));
-  }
-  // The fixed targets and, once solved, the multipliers and the translation.
-  struct Fixed
-  {
-    std::vector<const Target*> targets;
-    std::vector<Vec> values;
-    Eigen::VectorXd multipliers;
-    Vec shift = Vec::Zero();
-  };
-  auto columns_of = [](const std::vector<const Target*>& targets) {
-    std::vector<int> c;
-    for(const Target* t : targets)
-    {
-      c.push_back(t->column);
-      c.push_back(t->column + 1);
-    }
-    return c;
-  };
-  // The energy increase and the solution of a set of fixed targets.
-  auto settle = [&](Fixed& f) {
-    const std::vector<int> c = columns_of(f.targets);
-    const Eigen::Index m = Eigen::Index(c.size());
-    Eigen::MatrixXd S(m, m), Gamma(m, 2);
-    Eigen::VectorXd h0(m);
-    for(Eigen::Index j = 0; j < m; ++j)
-    {
-      const Eigen::VectorXd& y = response_of(c[std::size_t(j)]);
-      for(Eigen::Index i = 0; i < m; ++i) S(i, j) = y[c[std::size_t(i)]];
-    }
-    for(std::size_t k = 0; k < f.targets.size(); ++k)
-    {
-      Gamma.block<2, 2>(Eigen::Index(2 * k), 0) = f.targets[k]->gamma;
-      h0.segment<2>(Eigen::Index(2 * k)) =
-        Vec(base[c[2 * k]], base[c[2 * k + 1]]) - f.values[k];
-    }
-    const Eigen::MatrixXd S_inverse = S.completeOrthogonalDecomposition().pseudoInverse();
-    const Eigen::Matrix2d normal = Gamma.transpose() * S_inverse * Gamma;
-    f.shift = -normal.completeOrthogonalDecomposition().solve(Gamma.transpose() * S_inverse * h0);
-    const Eigen::VectorXd h = h0 + Gamma * f.shift;
-    f.multipliers = S_inverse * h;
-    return 0.5 * h.dot(f.multipliers);
-  };
-  auto value_of = [&](const Fixed& f, int column) {
-    double v = base[column];
-    const std::vector<int> c = columns_of(f.targets);
-    for(std::size_t j = 0; j < c.size(); ++j) v -= response_of(c[j])[column] * f.multipliers[Eigen::Index(j)];
-    return v;
-  };
-  auto target_value = [&](const Fixed& f, const Target& t) -> Vec {
-    return Vec(value_of(f, t.column), value_of(f, t.column + 1)) + t.gamma * f.shift;
-  };
-
-  // The cones on half-integer points: the combination of least energy among the admissible
-  // points nearest to every cone when there are not too many, else greedily, the cone
-  // nearest to an admissible point first.
-  Fixed fixed;
-  const std::size_t nc = cone_targets.size();
-  constexpr std::size_t candidates_per_cone = 4;
-  std::size_t combinations = nc > 0 ? 1 : 0;
-  for(std::size_t i = 0; i < nc && combinations <= parameters.max_rounding_combinations; ++i)
-    combinations *= candidates_per_cone;
-  if(nc > 0 && combinations <= parameters.max_rounding_combinations)
-  {
-    std::vector<std::vector<Vec>> candidates(nc);
-    for(std::size_t i = 0; i < nc; ++i)
-    {
-      const Vec p(base[cone_targets[i].column], base[cone_targets[i].column + 1]);
-      std::vector<Vec> points;
-      for(int dx = -3; dx <= 3; ++dx)
-        for(int dy = -3; dy <= 3; ++dy)
+      const int size = m + int(exact_rows);
+      K.resize(size, size);
+      K.setFromTriplets(all.begin(), all.end());
+      K.makeCompressed();
+      Eigen::SparseMatrix<double> D(size, size);
+      std::vector<Eigen::Triplet<double>> diagonal;
+      for(int i = int(2 * nw); i < size; ++i)
+        diagonal.emplace_back(i, i, i < m ? 1e-8 * diagonal_scale : -1e-8 / diagonal_scale);
+      D.setFromTriplets(diagonal.begin(), diagonal.end());
+      K_regular = K + D;
+    };
+    // Solutions for several right sides at once, refined against the exact system.
+    auto refined = [&](const auto& factor, const Eigen::MatrixXd& right, double& residual) {
+      Eigen::MatrixXd x = factor.solve(right);
+      auto relative_residual = [&](const Eigen::MatrixXd& y) {
+        double worst = 0;
+        const Eigen::MatrixXd r = right - K * y;
+        for(Eigen::Index j = 0; j < right.cols(); ++j)
+          worst = std::max(worst, r.col(j).lpNorm<Eigen::Infinity>() /
+                                    std::max(1e-300, right.col(j).lpNorm<Eigen::Infinity>()));
+        return worst;
+      };
+      residual = relative_residual(x);
+      for(int step = 0; step < 20 && residual > 1e-13; ++step)
+      {
+        x += factor.solve(Eigen::MatrixXd(right - K * x));
+        const double next = relative_residual(x);
+        if(!(next < 0.5 * residual))
         {
-          const double a = std::round(2 * p.x()) + dx, b2 = std::round(2 * p.y()) + dy;
-          if((((long long)(a + b2)) % 2 + 2) % 2 == cone_targets[i].parity) points.push_back(0.5 * Vec(a, b2));
+          residual = std::min(residual, next);
+          break;
         }
-      std::sort(points.begin(), points.end(), [&](const Vec& u, const Vec& w) { return (u - p).norm() < (w - p).norm(); });
-      points.resize(candidates_per_cone);
-      candidates[i] = points;
-    }
-    // The energy of every combination, from one pseudo-inverse.
-    Fixed all;
-    for(const Target& t : cone_targets)
+        residual = next;
+      }
+      return x;
+    };
+    auto solve_block = [&](const Eigen::MatrixXd& right) -> Eigen::MatrixXd {
+      double residual = 0;
+      if(!use_lu)
+      {
+        Eigen::MatrixXd x = refined(ldlt, right, residual);
+        if(residual < 1e-10) return x;
+        use_lu = true; // the LDL^T is not accurate enough for this system
+        lu.compute(K);
+        if(lu.info() != Eigen::Success) throw std::runtime_error("the seamless correction cannot be solved");
+      }
+      return refined(lu, right, residual);
+    };
+    auto solve = [&](const Eigen::VectorXd& right) -> Eigen::VectorXd { return solve_block(right).col(0); };
+    auto factorise = [&](std::size_t exact_rows, double penalty) {
+      assemble(exact_rows, penalty);
+      use_lu = false;
+      ldlt.compute(K_regular);
+      if(ldlt.info() == Eigen::Success) return true;
+      use_lu = true;
+      lu.compute(K);
+      return lu.info() == Eigen::Success;
+    };
+    std::size_t exact_rows = rows.size();
+    if(!factorise(exact_rows, 0))
     {
-      all.targets.push_back(&t);
-      all.values.push_back(Vec::Zero());
+      report.boundary_directions_exact = false;
+      exact_rows = transition_rows;
+      if(!factorise(exact_rows, 1e6 * total_area / double(std::max<std::size_t>(1, boundary_edges.size()))))
+        throw std::runtime_error("the seamless correction cannot be solved: its constraints are inconsistent");
     }
-    settle(all); // computes the responses
-    const std::vector<int> c = columns_of(all.targets);
-    const Eigen::Index m = Eigen::Index(c.size());
-    Eigen::MatrixXd S(m, m), Gamma(m, 2);
-    Eigen::VectorXd current(m);
-    for(Eigen::Index j = 0; j < m; ++j)
+    const Eigen::Index size = K.rows();
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(size);
+    b.head(Eigen::Index(n)) = rhs;
+    for(std::size_t r = 0; r < exact_rows; ++r) b[Eigen::Index(n + r)] = row_value[r];
+    const Eigen::VectorXd base = solve(b);
+
+    // Integer targets, each a pair of unknowns: a cone's wedge on a half-integer point, a
+    // translation on an integer vector. A translation of the whole layout by g costs nothing
+    // and moves a cone by g and a translation of rotation R by (I - R) g: it is solved for with
+    // the fixed values. With the fixed unknowns G x = tau - Gamma g, the solution is
+    // x0 - Y S^{-1} h with Y = K^{-1} G^T, S = G Y, h = G x0 - tau + Gamma g, and the energy
+    // grows by h^T S^{-1} h / 2, which g minimises.
+    struct Target
     {
-      const Eigen::VectorXd& y = response_of(c[std::size_t(j)]);
-      for(Eigen::Index i = 0; i < m; ++i) S(i, j) = y[c[std::size_t(i)]];
-      current[j] = base[c[std::size_t(j)]];
+      int column;     // the first of two consecutive unknowns
+      int parity;     // cone: the parity of 2c; -1: a translation
+      Eigen::Matrix2d gamma;
+    };
+    std::vector<Target> cone_targets, translation_targets;
+    for(const auto& [v, k] : cone_curvature)
+    {
+      if(on_border[v]) throw std::invalid_argument("cone at vertex " + std::to_string(v) + " is on the boundary");
+      if(cut_edges_at[v].empty())
+        throw std::invalid_argument("cone at vertex " + std::to_string(v) + " is not on the cut graph");
+      if(k % 2 == 0) continue; // a multiple of 2 pi: the transitions around it are translations
+      int wedge = -1;
+      for(std::size_t w = 0; w < nw && wedge < 0; ++w)
+        if(cut.wedge_vertex[w] == v) wedge = int(w);
+      // +pi: an edge midpoint; -pi: a cell centre or a grid vertex.
+      cone_targets.push_back({2 * wedge, k > 0 ? 1 : 0, Eigen::Matrix2d::Identity()});
+      ++report.cones;
     }
-    for(std::size_t k = 0; k < nc; ++k) Gamma.block<2, 2>(Eigen::Index(2 * k), 0) = cone_targets[k].gamma;
-    const Eigen::MatrixXd S_inverse = S.completeOrthogonalDecomposition().pseudoInverse();
-    const Eigen::Matrix2d normal = Gamma.transpose() * S_inverse * Gamma;
-    const auto normal_solver = normal.completeOrthogonalDecomposition();
-    std::vector<std::size_t> best_choice(nc, 0);
-    double best_energy = std::numeric_limits<double>::infinity();
-    Eigen::VectorXd h(m);
-    for(std::size_t combination = 0; combination < combinations; ++combination)
+    for(int c = 0; c < chains; ++c)
     {
-      std::size_t code = combination;
-      std::vector<std::size_t> choice(nc);
+      Eigen::Matrix2d R;
+      R.col(0) = internal::rotate_quarter_turns(chain_turns[c], Vec(1, 0));
+      R.col(1) = internal::rotate_quarter_turns(chain_turns[c], Vec(0, 1));
+      translation_targets.push_back({int(2 * nw) + 2 * c, -1, Eigen::Matrix2d::Identity() - R});
+    }
+
+    std::map<int, Eigen::VectorXd> response; // K^{-1} e_column
+    auto response_of = [&](int column) -> const Eigen::VectorXd& {
+      auto it = response.find(column);
+      if(it == response.end())
+      {
+        Eigen::VectorXd e = Eigen::VectorXd::Zero(size);
+        e[column] = 1;
+        it = response.emplace(column, solve(e)).first;
+      }
+      return it->second;
+    };
+    if(!cone_targets.empty())
+    {
+      // The responses to the cone coordinates, in one block.
+      Eigen::MatrixXd unit = Eigen::MatrixXd::Zero(size, Eigen::Index(2 * cone_targets.size()));
+      for(std::size_t i = 0; i < 2 * cone_targets.size(); ++i) unit(cone_targets[i / 2].column + int(i % 2), Eigen::Index(i)) = 1;
+      const Eigen::MatrixXd y = solve_block(unit);
+      for(std::size_t i = 0; i < 2 * cone_targets.size(); ++i)
+        response.emplace(cone_targets[i / 2].column + int(i % 2), y.col(Eigen::Index(i)));
+    }
+    // The fixed targets and, once solved, the multipliers and the translation.
+    struct Fixed
+    {
+      std::vector<const Target*> targets;
+      std::vector<Vec> values;
+      Eigen::VectorXd multipliers;
+      Vec shift = Vec::Zero();
+    };
+    auto columns_of = [](const std::vector<const Target*>& targets) {
+      std::vector<int> c;
+      for(const Target* t : targets)
+      {
+        c.push_back(t->column);
+        c.push_back(t->column + 1);
+      }
+      return c;
+    };
+    // The energy increase and the solution of a set of fixed targets.
+    auto settle = [&](Fixed& f) {
+      const std::vector<int> c = columns_of(f.targets);
+      const Eigen::Index m = Eigen::Index(c.size());
+      Eigen::MatrixXd S(m, m), Gamma(m, 2);
+      Eigen::VectorXd h0(m);
+      for(Eigen::Index j = 0; j < m; ++j)
+      {
+        const Eigen::VectorXd& y = response_of(c[std::size_t(j)]);
+        for(Eigen::Index i = 0; i < m; ++i) S(i, j) = y[c[std::size_t(i)]];
+      }
+      for(std::size_t k = 0; k < f.targets.size(); ++k)
+      {
+        Gamma.block<2, 2>(Eigen::Index(2 * k), 0) = f.targets[k]->gamma;
+        h0.segment<2>(Eigen::Index(2 * k)) =
+          Vec(base[c[2 * k]], base[c[2 * k + 1]]) - f.values[k];
+      }
+      const Eigen::MatrixXd S_inverse = S.completeOrthogonalDecomposition().pseudoInverse();
+      const Eigen::Matrix2d normal = Gamma.transpose() * S_inverse * Gamma;
+      f.shift = -normal.completeOrthogonalDecomposition().solve(Gamma.transpose() * S_inverse * h0);
+      const Eigen::VectorXd h = h0 + Gamma * f.shift;
+      f.multipliers = S_inverse * h;
+      return 0.5 * h.dot(f.multipliers);
+    };
+    auto value_of = [&](const Fixed& f, int column) {
+      double v = base[column];
+      const std::vector<int> c = columns_of(f.targets);
+      for(std::size_t j = 0; j < c.size(); ++j) v -= response_of(c[j])[column] * f.multipliers[Eigen::Index(j)];
+      return v;
+    };
+    auto target_value = [&](const Fixed& f, const Target& t) -> Vec {
+      return Vec(value_of(f, t.column), value_of(f, t.column + 1)) + t.gamma * f.shift;
+    };
+
+    // The cones on half-integer points: the combination of least energy among the admissible
+    // points nearest to every cone when there are not too many, else greedily, the cone
+    // nearest to an admissible point first.
+    Fixed fixed;
+    const std::size_t nc = cone_targets.size();
+    constexpr std::size_t candidates_per_cone = 4;
+    std::size_t combinations = nc > 0 ? 1 : 0;
+    for(std::size_t i = 0; i < nc && combinations <= parameters.max_rounding_combinations; ++i)
+      combinations *= candidates_per_cone;
+    if(nc > 0 && combinations <= parameters.max_rounding_combinations)
+    {
+      std::vector<std::vector<Vec>> candidates(nc);
       for(std::size_t i = 0; i < nc; ++i)
       {
-        choice[i] = code % candidates_per_cone;
-        code /= candidates_per_cone;
-        h.segment<2>(Eigen::Index(2 * i)) = current.segment<2>(Eigen::Index(2 * i)) - candidates[i][choice[i]];
+        const Vec p(base[cone_targets[i].column], base[cone_targets[i].column + 1]);
+        std::vector<Vec> points;
+        for(int dx = -3; dx <= 3; ++dx)
+          for(int dy = -3; dy <= 3; ++dy)
+          {
+            const double a = std::round(2 * p.x()) + dx, b2 = std::round(2 * p.y()) + dy;
+            if((((long long)(a + b2)) % 2 + 2) % 2 == cone_targets[i].parity) points.push_back(0.5 * Vec(a, b2));
+          }
+        std::sort(points.begin(), points.end(), [&](const Vec& u, const Vec& w) { return (u - p).norm() < (w - p).norm(); });
+        points.resize(candidates_per_cone);
+        candidates[i] = points;
       }
-      h += Gamma * Vec(-normal_solver.solve(Gamma.transpose() * S_inverse * h));
-      const double energy = h.dot(S_inverse * h);
-      if(energy < best_energy)
+      // The energy of every combination, from one pseudo-inverse.
+      Fixed all;
+      for(const Target& t : cone_targets)
       {
-        best_energy = energy;
-        best_choice = choice;
+        all.targets.push_back(&t);
+        all.values.push_back(Vec::Zero());
+      }
+      settle(all); // computes the responses
+      const std::vector<int> c = columns_of(all.targets);
+      const Eigen::Index m = Eigen::Index(c.size());
+      Eigen::MatrixXd S(m, m), Gamma(m, 2);
+      Eigen::VectorXd current(m);
+      for(Eigen::Index j = 0; j < m; ++j)
+      {
+        const Eigen::VectorXd& y = response_of(c[std::size_t(j)]);
+        for(Eigen::Index i = 0; i < m; ++i) S(i, j) = y[c[std::size_t(i)]];
+        current[j] = base[c[std::size_t(j)]];
+      }
+      for(std::size_t k = 0; k < nc; ++k) Gamma.block<2, 2>(Eigen::Index(2 * k), 0) = cone_targets[k].gamma;
+      const Eigen::MatrixXd S_inverse = S.completeOrthogonalDecomposition().pseudoInverse();
+      const Eigen::Matrix2d normal = Gamma.transpose() * S_inverse * Gamma;
+      const auto normal_solver = normal.completeOrthogonalDecomposition();
+      // Combinations of equal energy (with a single cone, the free translation makes every
+      // candidate cost the same) are decided by the least squared distance of the cones to
+      // their points, not by round-off: the choice does not depend on the scale of the mesh.
+      std::vector<std::size_t> best_choice(nc, 0);
+      double best_energy = std::numeric_limits<double>::infinity(), best_distance = best_energy;
+      Eigen::VectorXd h(m);
+      for(std::size_t combination = 0; combination < combinations; ++combination)
+      {
+        std::size_t code = combination;
+        std::vector<std::size_t> choice(nc);
+        for(std::size_t i = 0; i < nc; ++i)
+        {
+          choice[i] = code % candidates_per_cone;
+          code /= candidates_per_cone;
+          h.segment<2>(Eigen::Index(2 * i)) = current.segment<2>(Eigen::Index(2 * i)) - candidates[i][choice[i]];
+        }
+        double distance = 0;
+        for(std::size_t i = 0; i < nc; ++i) distance += h.segment<2>(Eigen::Index(2 * i)).squaredNorm();
+        h += Gamma * Vec(-normal_solver.solve(Gamma.transpose() * S_inverse * h));
+        const double energy = h.dot(S_inverse * h);
+        const double tie = 1e-9 * std::max(1.0, best_energy);
+        if(energy < best_energy - tie || (energy <= best_energy + tie && distance < best_distance))
+        {
+          best_energy = std::min(best_energy, energy);
+          best_distance = distance;
+          best_choice = choice;
+        }
+      }
+      for(std::size_t i = 0; i < nc; ++i)
+      {
+        fixed.targets.push_back(&cone_targets[i]);
+        fixed.values.push_back(candidates[i][best_choice[i]]);
+      }
+      settle(fixed);
+    }
+    else
+    {
+      std::vector<char> done(nc, 0);
+      for(std::size_t round = 0; round < nc; ++round)
+      {
+        int best = -1;
+        double best_distance = std::numeric_limits<double>::infinity();
+        Vec best_point = Vec::Zero();
+        for(std::size_t i = 0; i < nc; ++i)
+        {
+          if(done[i]) continue;
+          const Vec p = target_value(fixed, cone_targets[i]);
+          const Vec q = internal::nearest_half_integer_point(p, cone_targets[i].parity);
+          if((p - q).norm() < best_distance)
+          {
+            best_distance = (p - q).norm();
+            best = int(i);
+            best_point = q;
+          }
+        }
+        done[best] = 1;
+        fixed.targets.push_back(&cone_targets[best]);
+        fixed.values.push_back(best_point);
+        settle(fixed);
       }
     }
-    for(std::size_t i = 0; i < nc; ++i)
-    {
-      fixed.targets.push_back(&cone_targets[i]);
-      fixed.values.push_back(candidates[i][best_choice[i]]);
-    }
-    settle(fixed);
-  }
-  else
-  {
-    std::vector<char> done(nc, 0);
-    for(std::size_t round = 0; round < nc; ++round)
+    // Then the translations that are not integers yet (those the cones do not determine).
+    // Each at most once: a translation that the fixed ones already determine is integral up
+    // to the round-off of the solve.
+    const double integral = 1e-9 * std::max(1.0, extent);
+    std::vector<char> rounded(translation_targets.size(), 0);
+    for(;;)
     {
       int best = -1;
       double best_distance = std::numeric_limits<double>::infinity();
       Vec best_point = Vec::Zero();
-      for(std::size_t i = 0; i < nc; ++i)
+      for(std::size_t i = 0; i < translation_targets.size(); ++i)
       {
-        if(done[i]) continue;
-        const Vec p = target_value(fixed, cone_targets[i]);
-        const Vec q = internal::nearest_half_integer_point(p, cone_targets[i].parity);
-        if((p - q).norm() < best_distance)
+        if(rounded[i]) continue;
+        const Vec p = target_value(fixed, translation_targets[i]);
+        const Vec q(std::round(p.x()), std::round(p.y()));
+        const double d = (p - q).lpNorm<Eigen::Infinity>();
+        if(d > integral && d < best_distance)
         {
-          best_distance = (p - q).norm();
+          best_distance = d;
           best = int(i);
           best_point = q;
         }
       }
-      done[best] = 1;
-      fixed.targets.push_back(&cone_targets[best]);
+      if(best < 0) break;
+      rounded[std::size_t(best)] = 1;
+      fixed.targets.push_back(&translation_targets[best]);
       fixed.values.push_back(best_point);
       settle(fixed);
+      ++report.rounded_translations;
     }
-  }
-  // Then the translations that are not integers yet (those the cones do not determine).
-  const double integral = 1e-9 * std::max(1.0, extent);
-  for(;;)
-  {
-    int best = -1;
-    double best_distance = std::numeric_limits<double>::infinity();
-    Vec best_point = Vec::Zero();
-    for(std::size_t i = 0; i < translation_targets.size(); ++i)
+
+    // The corrected coordinates.
+    corrected.assign(nw, Vec::Zero());
+    for(std::size_t w = 0; w < nw; ++w)
+      corrected[w] = Vec(value_of(fixed, int(2 * w)), value_of(fixed, int(2 * w + 1))) + fixed.shift;
+
+    report.max_cone_offset = 0;
+    for(const Target& t : cone_targets)
     {
-      const Vec p = target_value(fixed, translation_targets[i]);
-      const Vec q(std::round(p.x()), std::round(p.y()));
-      const double d = (p - q).lpNorm<Eigen::Infinity>();
-      if(d > integral && d < best_distance)
+      const Vec p = corrected[std::size_t(t.column / 2)];
+      report.max_cone_offset =
+        std::max(report.max_cone_offset, (p - internal::nearest_half_integer_point(p, t.parity)).norm());
+    }
+    report.max_boundary_direction_change = 0;
+    for(const Boundary_edge& e : boundary_edges)
+    {
+      const Vec d = corrected[e.to] - corrected[e.from];
+      const double change = std::abs(std::atan2(d.x() * e.direction.y() - d.y() * e.direction.x(), d.dot(e.direction)));
+      report.max_boundary_direction_change = std::max(report.max_boundary_direction_change, change);
+    }
+
+    std::vector<char> at_fold(nw, 0);
+    bool folded = false;
+    for(const Face_data& d : face_data)
+    {
+      const Vec p0 = corrected[d.wedge[0]], p1 = corrected[d.wedge[1]], p2 = corrected[d.wedge[2]];
+      if(d.area > 0 && !((p1 - p0).x() * (p2 - p0).y() - (p1 - p0).y() * (p2 - p0).x() > 0))
       {
-        best_distance = d;
-        best = int(i);
-        best_point = q;
+        folded = true;
+        for(int w : d.wedge) at_fold[std::size_t(w)] = 1;
       }
     }
-    if(best < 0) break;
-    fixed.targets.push_back(&translation_targets[best]);
-    fixed.values.push_back(best_point);
-    settle(fixed);
-    ++report.rounded_translations;
-    if(report.rounded_translations > translation_targets.size())
-      throw std::runtime_error("the translations across the cut cannot all be rounded to integers");
+    report.unfolding_rounds = round;
+    if(!folded || round == parameters.max_unfolding_rounds) break;
+    for(std::size_t f = 0; f < face_data.size(); ++f)
+      for(int w : face_data[f].wedge)
+        if(at_fold[std::size_t(w)])
+        {
+          face_weight[f] *= 10;
+          break;
+        }
   }
-
-  // The corrected coordinates.
-  std::vector<Vec> corrected(nw);
-  for(std::size_t w = 0; w < nw; ++w)
-    corrected[w] = Vec(value_of(fixed, int(2 * w)), value_of(fixed, int(2 * w + 1))) + fixed.shift;
 
   // Report.
   report.max_seam_defect = seam_defect(corrected);
-  for(const Target& t : cone_targets)
-  {
-    const Vec p = corrected[std::size_t(t.column / 2)];
-    report.max_cone_offset = std::max(report.max_cone_offset, (p - internal::nearest_half_integer_point(p, t.parity)).norm());
-  }
-  for(const Boundary_edge& e : boundary_edges)
-  {
-    const Vec d = corrected[e.to] - corrected[e.from];
-    const double change = std::abs(std::atan2(d.x() * e.direction.y() - d.y() * e.direction.x(), d.dot(e.direction)));
-    report.max_boundary_direction_change = std::max(report.max_boundary_direction_change, change);
-  }
+  if(!(report.max_seam_defect <= 1e-6 * std::max(1.0, extent)))
+    throw std::runtime_error("the seamless correction leaves the grid discontinuous across the cut (seam defect " +
+                             std::to_string(report.max_seam_defect) + " grid units): its integer constraints are inconsistent");
   for(std::size_t w = 0; w < nw; ++w)
     report.max_displacement = std::max(report.max_displacement, (corrected[w] - old[w]).norm());
-  double weighted = 0;
+  double weighted = 0, total_area = 0;
+  for(const Face_data& d : face_data) total_area += std::abs(d.area);
   report.min_scale = std::numeric_limits<double>::infinity();
   report.max_scale = 0;
   for(const Face_data& d : face_data)
