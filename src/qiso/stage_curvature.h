@@ -13,6 +13,7 @@
 #include <CGAL/Quasiisothermic_layout/curvature_line_angles.h>
 #include <CGAL/Quasiisothermic_layout/principal_curvatures.h>
 
+#include <charconv>
 #include <cmath>
 #include <ostream>
 #include <stdexcept>
@@ -41,15 +42,30 @@ inline void write_curvature_ply(std::ostream& os, const Input_mesh& input,
   for(const char* name : {"x", "y", "z", "kmax", "kmin", "dmax_x", "dmax_y", "dmax_z"})
     os << "property double " << name << '\n';
   os << "end_header\n";
-  os.precision(17);
+  // The shortest text that reads back as the same double (std::to_chars), in blocks: a
+  // stream's formatting costs several times more on meshes of a million vertices.
+  std::string block;
+  block.reserve(1 << 16);
+  char number[32];
+  auto append = [&](double x, char separator) {
+    const std::to_chars_result r = std::to_chars(number, number + sizeof number, x);
+    block.append(number, r.ptr);
+    block += separator;
+  };
   for(std::size_t i = 0; i < input.file_vertices; ++i) // in file order; merged duplicates repeat their vertex
   {
     const Mesh::Vertex_index v = input.vertex_of_file_vertex(i);
     const Point_3& p = input.mesh.point(v);
     const Kernel::Vector_3& d = dmax[v];
-    os << p.x() << ' ' << p.y() << ' ' << p.z() << ' ' << kmax[v] << ' ' << kmin[v] << ' ' << d.x() << ' ' << d.y()
-       << ' ' << d.z() << '\n';
+    for(double x : {p.x(), p.y(), p.z(), kmax[v], kmin[v], d.x(), d.y()}) append(x, ' ');
+    append(d.z(), '\n');
+    if(block.size() > (1 << 16) - 256)
+    {
+      os.write(block.data(), std::streamsize(block.size()));
+      block.clear();
+    }
   }
+  os.write(block.data(), std::streamsize(block.size()));
 }
 
 } // namespace internal

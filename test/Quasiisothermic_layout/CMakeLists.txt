@@ -32,13 +32,20 @@ if(QISO_BUILD_TESTS)
   qiso_add_test(test_conformal test_conformal.cpp)
   qiso_add_test(test_remesh test_remesh.cpp)
   qiso_add_test(test_s_isothermic test_s_isothermic.cpp)
+  include(test_generic.cmake)
+  qiso_add_test(test_report test_report.cpp)
 endif()
 
 if(QISO_BUILD_BENCHMARK)
+  # The whole-process yardstick: CGAL's parameterizers as a CGAL user runs them.
+  add_executable(qiso_cgal_parameterization benchmark/cgal_parameterization.cpp)
+  target_link_libraries(qiso_cgal_parameterization PRIVATE CGAL::CGAL CGAL::Eigen3_support)
   # The benchmark program; it prints its table, it asserts nothing.
   add_executable(qiso_benchmark benchmark/qiso_benchmark.cpp)
   target_include_directories(qiso_benchmark PRIVATE ${QISO_TEST_INCLUDE} ${PROJECT_SOURCE_DIR}/src/qiso)
   target_link_libraries(qiso_benchmark PRIVATE Quasiisothermic_layout)
-  target_compile_definitions(qiso_benchmark PRIVATE QISO_EXECUTABLE="$<TARGET_FILE:qiso>")
-  add_dependencies(qiso_benchmark qiso)
+  target_compile_definitions(qiso_benchmark PRIVATE QISO_EXECUTABLE="$<TARGET_FILE:qiso>"
+    QISO_CGAL_PARAMETERIZATION="$<TARGET_FILE:qiso_cgal_parameterization>"
+    QISO_REFERENCE_MESH="$<TARGET_FILE:qiso_reference_mesh>")
+  add_dependencies(qiso_benchmark qiso qiso_cgal_parameterization qiso_reference_mesh)
 endif()

@@ -30,7 +30,6 @@ namespace s_isothermic {
 
 namespace QL = CGAL::Quasiisothermic_layout;
 using Mesh = Quad_grids::Mesh;
-using Solver = QL::Default_sparse_cholesky_solver_traits;
 
 inline double since(std::chrono::steady_clock::time_point start)
 {
@@ -49,7 +48,8 @@ struct Factorization_times
 // Seconds of one symbolic analysis + numeric factorization and of one numeric
 // factorization alone (wall and processor time) of J^T J + mu D for the S-isothermic
 // terms of `m` at its positions.
-inline Factorization_times factorization_seconds(const Mesh& m, const Mesh& reference)
+template <class Solver>
+Factorization_times factorization_seconds(const Mesh& m, const Mesh& reference)
 {
   QL::Energy_sum sum;
   sum.add(QL::Planarity_energy(m));
@@ -70,7 +70,7 @@ inline Factorization_times factorization_seconds(const Mesh& m, const Mesh& refe
   Eigen::SparseMatrix<double> D(x.size(), x.size());
   D.setIdentity();
   D.diagonal() = 1e-4 * A.diagonal();
-  const Solver::Matrix M(Eigen::SparseMatrix<double>(A + D));
+  const typename Solver::Matrix M(Eigen::SparseMatrix<double>(A + D));
   Solver solver;
   double scale;
   Factorization_times times;
@@ -85,7 +85,8 @@ inline Factorization_times factorization_seconds(const Mesh& m, const Mesh& refe
   return times;
 }
 
-inline void run(const Config& config, Table& table)
+template <class Solver>
+void run_with(const Config& config, Table& table)
 {
   const int triangles = config.triangle_counts.empty() ? 25000 : config.triangle_counts.front();
   struct Case
@@ -109,7 +110,7 @@ inline void run(const Config& config, Table& table)
       const double cpu = cpu_seconds();
       const QL::S_isothermic_report report = QL::optimize_s_isothermic<Solver>(quads, reference);
       const double cpu_per_iteration = (cpu_seconds() - cpu) / std::max(1, report.optimization.iterations);
-      const Factorization_times f = factorization_seconds(quads, reference);
+      const Factorization_times f = factorization_seconds<Solver>(quads, reference);
       const double per_iteration = report.optimization.seconds / std::max(1, report.optimization.iterations);
       counters["iterations"] = report.optimization.iterations;
       counters["factorizations"] = report.optimization.factorizations;
@@ -132,11 +133,22 @@ inline void run(const Config& config, Table& table)
     };
     const double reference_triangles = take("reference_triangles");
     char note[256];
-    std::snprintf(note, sizeof note, "largest residual after %.1e, distance to the input %.1e of the diagonal; %s",
-                  take("max_residual_after"), take("max_distance_after"), Solver::name().c_str());
-    table.add("s_isothermic", std::to_string(c.quads) + " quads, " + c.surface + " " + c.grid,
+    std::snprintf(note, sizeof note, "largest residual after %.1e, distance to the input %.1e of the diagonal",
+                  take("max_residual_after"), take("max_distance_after"));
+    table.add("s_isothermic", std::to_string(c.quads) + " quads, " + c.surface + " " + c.grid + ", " + Solver::name(),
               int(reference_triangles), m, note);
   }
+}
+
+// The default factorization and, where it is CHOLMOD's supernodal one, Eigen's simplicial
+// LDL^T next to it: on these small systems the supernodal code can lose, with a reference
+// BLAS, to its dense kernels' overhead.
+inline void run(const Config& config, Table& table)
+{
+  run_with<QL::Default_sparse_cholesky_solver_traits>(config, table);
+#ifdef CGAL_QISO_USE_CHOLMOD
+  run_with<QL::Simplicial_ldlt_solver_traits>(config, table);
+#endif
 }
 
 inline Register_section section("s_isothermic", run);

@@ -9,9 +9,12 @@
 #define QISO_BENCHMARK_SUPPORT_H
 
 #include <chrono>
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <functional>
 #include <iomanip>
 #include <iostream>
@@ -41,10 +44,19 @@ struct Measurement
 {
   double seconds = 0;
   double peak_mib = 0;
+  double cpu_seconds = NAN; // user + system time of the whole child, all threads
   std::map<std::string, double> counters; // e.g. "factorizations", "iterations"
   bool ok = true;
   std::string error;
 };
+
+/// User + system seconds in `usage`: unlike wall time, not inflated by other jobs on a
+/// shared machine (nor reduced by parallelism).
+inline double processor_seconds(const rusage& usage)
+{
+  return double(usage.ru_utime.tv_sec) + 1e-6 * double(usage.ru_utime.tv_usec) + double(usage.ru_stime.tv_sec) +
+         1e-6 * double(usage.ru_stime.tv_usec);
+}
 
 /// Runs `work` in a forked child and measures its wall time and peak resident memory.
 /// `work` may fill counters; they travel back through a pipe.
@@ -96,6 +108,7 @@ inline Measurement measure_in_child(const std::function<void(std::map<std::strin
   rusage usage{};
   ::wait4(pid, &status, 0, &usage);
   m.peak_mib = usage.ru_maxrss / 1024.0;
+  m.cpu_seconds = processor_seconds(usage);
   std::istringstream in(text);
   std::size_t count = 0;
   in >> m.seconds >> count;
@@ -134,10 +147,118 @@ inline Measurement measure_process(const std::vector<std::string>& argv, const s
   ::wait4(pid, &status, 0, &usage);
   m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   m.peak_mib = usage.ru_maxrss / 1024.0;
+  m.cpu_seconds = processor_seconds(usage);
+  m.counters["cpu_s"] = m.cpu_seconds;
   m.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
   if(!m.ok) m.error = "exit status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1);
   return m;
 }
+
+/// The current resident memory of this process in MiB. A child forked from it starts with
+/// these pages, and Linux carries a process's peak across exec: every measured peak
+/// includes the launcher's resident memory at the time of the fork.
+inline double resident_mib()
+{
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if(!f) return NAN;
+  long size = 0, resident = 0;
+  const int read = std::fscanf(f, "%ld %ld", &size, &resident);
+  std::fclose(f);
+  return read == 2 ? double(resident) * double(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0) : NAN;
+}
+
+/// The numbers of a JSON document (such as qiso's report.json) by their dotted paths,
+/// e.g. "seconds.layout" or "cones.detection.seconds"; strings, booleans and arrays are
+/// skipped.
+class Json_numbers
+{
+public:
+  explicit Json_numbers(const std::string& text) : text_(text)
+  {
+    skip_space();
+    if(at_ < text_.size()) value("");
+  }
+  static Json_numbers from_file(const std::string& path)
+  {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return Json_numbers(ss.str());
+  }
+  /// The number at `path`, NaN when there is none.
+  double operator()(const std::string& path) const
+  {
+    const auto it = numbers_.find(path);
+    return it == numbers_.end() ? NAN : it->second;
+  }
+
+private:
+  void skip_space()
+  {
+    while(at_ < text_.size() && std::isspace((unsigned char)text_[at_])) ++at_;
+  }
+  std::string string_token()
+  {
+    std::string s;
+    ++at_; // opening quote
+    while(at_ < text_.size() && text_[at_] != '"')
+    {
+      if(text_[at_] == '\\' && at_ + 1 < text_.size()) ++at_;
+      s += text_[at_++];
+    }
+    ++at_; // closing quote
+    return s;
+  }
+  void value(const std::string& path)
+  {
+    skip_space();
+    if(at_ >= text_.size()) return;
+    const char c = text_[at_];
+    if(c == '{' || c == '[')
+    {
+      const char close = c == '{' ? '}' : ']';
+      ++at_;
+      for(std::size_t index = 0;; ++index)
+      {
+        skip_space();
+        if(at_ >= text_.size()) return;
+        if(text_[at_] == close)
+        {
+          ++at_;
+          return;
+        }
+        if(text_[at_] == ',')
+        {
+          ++at_;
+          skip_space();
+        }
+        std::string key = std::to_string(index);
+        if(c == '{')
+        {
+          key = string_token();
+          skip_space();
+          ++at_; // ':'
+        }
+        value(path.empty() ? key : path + "." + key);
+      }
+    }
+    if(c == '"')
+    {
+      string_token();
+      return;
+    }
+    const std::size_t begin = at_;
+    while(at_ < text_.size() && !std::strchr(",}] \t\r\n", text_[at_])) ++at_;
+    const std::string token = text_.substr(begin, at_ - begin);
+    char* end = nullptr;
+    const double number = std::strtod(token.c_str(), &end);
+    if(!token.empty() && end && *end == '\0') numbers_[path] = number;
+  }
+
+  std::string text_;
+  std::size_t at_ = 0;
+  std::map<std::string, double> numbers_;
+};
 
 /// Rows of results, printed as an aligned table at the end.
 class Table

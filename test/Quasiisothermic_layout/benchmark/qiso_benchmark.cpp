@@ -5,7 +5,10 @@
 // next to the yardsticks a user would otherwise run (CGAL's parameterizers, one sparse
 // Cholesky factorization of the same Laplacian), on the same machine in the same run.
 //
-//   qiso_benchmark [--triangles N,N,...] [--section NAME]... [--work DIR]
+//   qiso_benchmark [--triangles N,N,...] [--section NAME]... [--work DIR] [--qiso PATH]
+//
+// --qiso runs another qiso binary in the whole-process rows (e.g. a copy, so that a
+// rebuild during a long run does not change the program measured).
 
 #include "benchmark_support.h"
 
@@ -15,6 +18,7 @@
 #include "bench_cones.h"
 #include "bench_remesh.h"
 #include "bench_s_isothermic.h"
+#include "bench_scale.h"
 
 #include <algorithm>
 #include <cstdlib>
@@ -47,10 +51,12 @@ int main(int argc, char** argv)
     }
     else if(a == "--section") config.sections.push_back(value());
     else if(a == "--work") config.work_directory = value();
+    else if(a == "--qiso") config.qiso_executable = value();
     else if(a == "--repetitions") config.repetitions = std::max(1, std::atoi(value().c_str()));
     else
     {
-      std::cerr << "usage: qiso_benchmark [--triangles N,N,...] [--section NAME]... [--work DIR]\nsections:";
+      std::cerr << "usage: qiso_benchmark [--triangles N,N,...] [--section NAME]... [--work DIR] [--qiso PATH]\n"
+                   "sections:";
       for(const auto& s : sections()) std::cerr << ' ' << s.first;
       std::cerr << '\n';
       return a == "--help" || a == "-h" ? 0 : 2;
