@@ -448,14 +448,16 @@ inline std::vector<std::size_t> painter_order(const Camera& cam, const std::vect
   return order;
 }
 
-/// Grey levels of a Lambert shading, as CSS classes s0..s(levels-1) for fill and stroke
-/// (the stroke of the same colour closes the hairline gaps between neighbouring faces).
-inline void shading_classes(Document& doc, const std::string& prefix, const Color& base, int levels)
+/// Levels of a Lambert shading of `base`, as CSS classes prefix0..prefix(levels-1). With
+/// `same_stroke` the class also strokes in the fill colour, which closes the hairline gaps
+/// between neighbouring faces; without it the elements keep their own stroke (panel edges).
+inline void shading_classes(Document& doc, const std::string& prefix, const Color& base, int levels,
+                            bool same_stroke = true)
 {
   for(int i = 0; i < levels; ++i)
   {
     const std::string c = base.scaled(0.55 + 0.45 * (i + 0.5) / levels).hex();
-    doc.style("." + prefix + std::to_string(i), "fill:" + c + ";stroke:" + c);
+    doc.style("." + prefix + std::to_string(i), "fill:" + c + (same_stroke ? ";stroke:" + c : std::string()));
   }
 }
 
@@ -699,7 +701,7 @@ inline void write_modulus_svg(std::ostream& os, const Modulus_figure& fig)
   for(const auto& e : fig.edges) points.push_back(e[0]), points.push_back(e[1]);
   const double px = 630, py = 66, pw = 580, ph = 540;
   const Camera cam = Camera::fitting(points, fig.view, px, py, pw, ph, 12);
-  const Vec3 light = (-cam.forward + 0.5 * cam.up + 0.3 * cam.right).normalized();
+  const Vec3 light = (-0.8 * cam.forward + 0.5 * cam.up - 0.35 * cam.right).normalized();
   const int levels = 12;
   internal::shading_classes(doc, "s", Color{0.93, 0.94, 0.96}, levels);
   internal::shading_classes(doc, "b", Color{0.93, 0.88, 0.80}, levels);
@@ -850,18 +852,28 @@ struct Panels_figure
 
 inline void write_panels_svg(std::ostream& os, const Panels_figure& fig)
 {
-  const double W = 1100, H = 880;
+  std::vector<Vec3> points;
+  for(const auto& f : fig.faces) points.insert(points.end(), f.begin(), f.end());
+  // The width is fixed; the height follows the surface's extent on screen, so that a wide
+  // roof does not float in empty space.
+  const double W = 1100, top = 62, bottom = 44, margin = 10;
+  double H = 880;
+  {
+    const Camera trial = Camera::fitting(points, fig.view, 20, top, W - 40, H - top - bottom, margin);
+    double lo = 1e300, hi = -1e300;
+    for(const Vec3& p : points) lo = std::min(lo, trial.project(p).y()), hi = std::max(hi, trial.project(p).y());
+    if(!points.empty()) H = std::clamp(hi - lo + 2 * margin + top + bottom + 20, 480.0, H);
+  }
   Document doc(W, H);
   doc.text(Vec2(W / 2, 28), fig.title.empty() ? "S-isothermic panels and incircles" : fig.title, 17, "middle",
            "font-weight=\"bold\"");
   doc.text(Vec2(W / 2, 50), fig.subtitle, 12, "middle");
-  std::vector<Vec3> points;
-  for(const auto& f : fig.faces) points.insert(points.end(), f.begin(), f.end());
-  const Camera cam = Camera::fitting(points, fig.view, 20, 62, W - 40, H - 62 - 44, 10);
-  const Vec3 light = (-cam.forward + 0.5 * cam.up + 0.3 * cam.right).normalized();
+  const Camera cam = Camera::fitting(points, fig.view, 20, top, W - 40, H - top - bottom, margin);
+  // Light from the upper left, grazing enough that the relief shows in the shading.
+  const Vec3 light = (-0.8 * cam.forward + 0.5 * cam.up - 0.35 * cam.right).normalized();
   const int levels = 16;
-  internal::shading_classes(doc, "f", Color{0.66, 0.80, 0.92}, levels);
-  internal::shading_classes(doc, "k", Color{0.86, 0.76, 0.62}, levels);
+  internal::shading_classes(doc, "f", Color{0.66, 0.80, 0.92}, levels, false);
+  internal::shading_classes(doc, "k", Color{0.86, 0.76, 0.62}, levels, false);
 
   double length = 0;
   std::size_t edges = 0;

@@ -34,9 +34,10 @@ struct Adaptive_jet_options
 {
   /// A fixed ball radius; 0 (the default) lets every vertex choose its own.
   double radius = 0;
-  /// Smallest and largest radius a vertex may choose; the radii in between grow by
+  /// Smallest radius a vertex may choose; the radii up to `largest_radius` grow by
   /// factors of 2^(1/4).
   double smallest_radius = 2.5;
+  /// Largest radius a vertex may choose.
   double largest_radius = 10;
   /// Width of the confidence intervals, in standard deviations of the noise-induced
   /// error, within which fits over larger balls or of lower degree must agree with all
@@ -161,13 +162,23 @@ template <class TriangleMesh, class ConcurrencyTag = CGAL::Parallel_if_available
 class Adaptive_jet_curvature_estimator
 {
 public:
+  /// \name Types
+  /// @{
+
+  /// The vertex point map: `VertexPointMap`, or the internal one of `TriangleMesh`.
   using Vertex_point_map = typename CGAL::Default::Get<
     VertexPointMap, typename boost::property_map<TriangleMesh, CGAL::vertex_point_t>::const_type>::type;
+  /// The point type of the vertex point map.
   using Point_3 = typename boost::property_traits<Vertex_point_map>::value_type;
+  /// The kernel: `GeomTraits`, or the kernel of `Point_3`.
   using Geom_traits = typename CGAL::Default::Get<GeomTraits, typename CGAL::Kernel_traits<Point_3>::Kernel>::type;
+  /// The vector type of the directions.
   using Vector_3 = typename Geom_traits::Vector_3;
+  /// The vertex type of the mesh.
   using vertex_descriptor = typename boost::graph_traits<TriangleMesh>::vertex_descriptor;
+  /// The estimate at one vertex.
   using Frame = Principal_curvature_frame<Vector_3>;
+  /// @}
 
   /// Prepares the estimation on `tm` and estimates its noise level. `tm` must outlive
   /// the estimator and not change.

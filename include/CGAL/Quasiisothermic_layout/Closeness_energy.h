@@ -58,11 +58,15 @@ template <class GeomTraits>
 class Closeness_energy
 {
 public:
+  /// `Least_squares_energy_tag`: a model of `LeastSquaresEnergy`.
   using Category = Least_squares_energy_tag;
-  using Point_3 = typename GeomTraits::Point_3;
-  using Vector_3 = typename GeomTraits::Vector_3;
-  using Triangle_3 = typename GeomTraits::Triangle_3;
-  using Segment_3 = typename GeomTraits::Segment_3;
+  /// \name Types of the kernel `GeomTraits`
+  /// @{
+  using Point_3 = typename GeomTraits::Point_3;       ///< point
+  using Vector_3 = typename GeomTraits::Vector_3;     ///< vector
+  using Triangle_3 = typename GeomTraits::Triangle_3; ///< triangle of the reference surface
+  using Segment_3 = typename GeomTraits::Segment_3;   ///< segment of its border curve
+  /// @}
 
   /// \tparam PolygonMesh a model of `FaceListGraph`
   /// \tparam TriangleMesh a model of `FaceListGraph` whose faces are triangles
@@ -137,6 +141,8 @@ public:
   /// Three residuals per vertex.
   std::size_t number_of_residuals() const { return 3 * inverse_scale_.size(); }
 
+  /// The residuals at the variables `x` into `r` (`number_of_residuals()` of them) and,
+  /// unless `jacobian` is null, their derivatives into `jacobian`.
   void evaluate(const Eigen::VectorXd& x, Eigen::Ref<Eigen::VectorXd> r, Jacobian_triplets* jacobian) const
   {
     const std::size_t n = inverse_scale_.size();
@@ -161,6 +167,7 @@ public:
 
   /// Whether the vertex of index `i` follows the border curve of the reference.
   bool follows_boundary_curve(std::size_t i) const { return on_curve_.at(i) != 0; }
+  /// The number of vertices that follow the border curve of the reference.
   std::size_t number_of_vertices_on_boundary_curve() const { return vertices_on_curve_; }
 
   /// The distance from `p` to the reference surface.

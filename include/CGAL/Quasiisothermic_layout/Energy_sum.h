@@ -39,8 +39,11 @@ struct Least_squares_energy_tag {};
 class Jacobian_triplets
 {
 public:
+  /// An entry (row, column, value) of the Jacobian.
   using Triplet = Eigen::Triplet<double, int>;
 
+  /// Appends to `storage`, shifting the rows of the energy by `row_offset` (the first row
+  /// of the energy in the stacked residuals of an `Energy_sum`).
   Jacobian_triplets(std::vector<Triplet>& storage, std::size_t row_offset)
     : storage_(&storage), row_offset_(row_offset)
   {}
@@ -125,15 +128,21 @@ public:
   /// Adds every term of `other`, with its weight, role and name.
   void append(const Energy_sum& other) { terms_.insert(terms_.end(), other.terms_.begin(), other.terms_.end()); }
 
+  /// The number of terms.
   std::size_t number_of_terms() const { return terms_.size(); }
+  /// The weight \f$\lambda_t\f$ of term `t`.
   double weight(std::size_t t) const { return terms_.at(t).weight; }
+  /// Sets the weight of term `t`.
+  /// \throws std::invalid_argument when `w` is negative or not finite
   void set_weight(std::size_t t, double w)
   {
     if(!(w >= 0) || !std::isfinite(w))
       throw std::invalid_argument("Energy_sum::set_weight: the weight of a term must be finite and non-negative");
     terms_.at(t).weight = w;
   }
+  /// Whether term `t` is a constraint or a soft term.
   Term_role role(std::size_t t) const { return terms_.at(t).role; }
+  /// The name of term `t`, for reports.
   const std::string& name(std::size_t t) const { return terms_.at(t).name; }
   /// Whether term `t` is a model of `LeastSquaresEnergy`.
   bool is_least_squares(std::size_t t) const { return terms_.at(t).energy->least_squares(); }
@@ -163,6 +172,7 @@ public:
 
   /// Evaluates every term at `x`, unweighted.
   ///
+  /// \param x the variables
   /// \param residuals receives the residuals of the least-squares terms, stacked in term
   ///        order
   /// \param term_energies receives \f$E_t\f$ of every term

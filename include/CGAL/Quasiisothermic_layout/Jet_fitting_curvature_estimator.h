@@ -68,13 +68,23 @@ template <class TriangleMesh, class ConcurrencyTag = CGAL::Parallel_if_available
 class Jet_fitting_curvature_estimator
 {
 public:
+  /// \name Types
+  /// @{
+
+  /// The vertex point map: `VertexPointMap`, or the internal one of `TriangleMesh`.
   using Vertex_point_map = typename CGAL::Default::Get<
     VertexPointMap, typename boost::property_map<TriangleMesh, CGAL::vertex_point_t>::const_type>::type;
+  /// The point type of the vertex point map.
   using Point_3 = typename boost::property_traits<Vertex_point_map>::value_type;
+  /// The kernel: `GeomTraits`, or the kernel of `Point_3`.
   using Geom_traits = typename CGAL::Default::Get<GeomTraits, typename CGAL::Kernel_traits<Point_3>::Kernel>::type;
+  /// The vector type of the directions.
   using Vector_3 = typename Geom_traits::Vector_3;
+  /// The vertex type of the mesh.
   using vertex_descriptor = typename boost::graph_traits<TriangleMesh>::vertex_descriptor;
+  /// The estimate at one vertex.
   using Frame = Principal_curvature_frame<Vector_3>;
+  /// @}
 
   /// Prepares the estimation on `tm`, which must outlive the estimator and not change.
   explicit Jet_fitting_curvature_estimator(const TriangleMesh& tm, const Jet_fitting_options& options = {})

@@ -28,13 +28,18 @@ namespace Quasiisothermic_layout {
 /// The options of `Least_squares_optimizer`.
 struct Least_squares_optimizer_options
 {
+  /// The iteration.
   enum class Method
   {
     /// Levenberg–Marquardt when every term is a least-squares term, L-BFGS otherwise.
     automatic,
+    /// Levenberg–Marquardt with a sparse Cholesky factorization of the normal equations
+    /// (least-squares terms only).
     levenberg_marquardt,
+    /// Limited-memory BFGS with a line search (any terms).
     lbfgs
   };
+  /// The iteration to run.
   Method method = Method::automatic;
   /// The largest number of accepted iterations.
   int max_iterations = 100;
@@ -68,6 +73,7 @@ struct Least_squares_optimizer_options
   /// L-BFGS: a typical magnitude of the variables' changes (a length for vertex
   /// coordinates); the first step moves no variable farther than `initial_step` times it.
   double variable_scale = 1;
+  /// L-BFGS: the length of the first step, relative to `variable_scale`.
   double initial_step = 1e-2;
 };
 
@@ -75,16 +81,16 @@ struct Least_squares_optimizer_options
 /// What `Least_squares_optimizer` did.
 struct Least_squares_optimizer_report
 {
-  std::string method;
-  int iterations = 0;
-  int evaluations = 0;
+  std::string method;  ///< the iteration that ran, e.g. "Levenberg-Marquardt"
+  int iterations = 0;  ///< accepted iterations
+  int evaluations = 0; ///< evaluations of the energy
   /// Numeric factorizations of the normal equations (Levenberg–Marquardt).
   int factorizations = 0;
   /// Symbolic analyses (orderings), when the solver traits count them.
   int symbolic_analyses = 0;
-  int rejected_steps = 0;
-  bool converged = false;
-  std::string stop_reason;
+  int rejected_steps = 0;  ///< trial steps rejected because they increased the energy
+  bool converged = false;  ///< whether every constraint is within `Least_squares_optimizer_options::constraint_tolerance`
+  std::string stop_reason; ///< why the iteration stopped, for reports
   /// \f$E = \sum_t\lambda_t E_t\f$ at the start and after every iteration, with the weights in
   /// force for the next iteration: it never increases.
   std::vector<double> energy_history;
@@ -98,7 +104,7 @@ struct Least_squares_optimizer_report
   std::vector<std::string> term_names;
   /// The weights in force at the end (the sum's own weights are restored on return).
   std::vector<double> final_weights;
-  double seconds = 0;
+  double seconds = 0; ///< wall-clock time
 };
 
 namespace internal {
@@ -266,18 +272,19 @@ template <class SparseLinearAlgebraWithFactorTraits = Default_sparse_cholesky_so
 class Least_squares_optimizer
 {
 public:
-  using Options = Least_squares_optimizer_options;
-  using Report = Least_squares_optimizer_report;
-  using Solver_traits = SparseLinearAlgebraWithFactorTraits;
+  using Options = Least_squares_optimizer_options;     ///< the options
+  using Report = Least_squares_optimizer_report;       ///< what a run did
+  using Solver_traits = SparseLinearAlgebraWithFactorTraits; ///< the linear algebra
 
+  /// An optimizer with `options` and the linear algebra `solver`.
   explicit Least_squares_optimizer(const Options& options = Options(),
                                    const Solver_traits& solver = Solver_traits())
     : options_(options), solver_(solver)
   {}
 
-  Options& options() { return options_; }
-  const Options& options() const { return options_; }
-  Solver_traits& solver_traits() { return solver_; }
+  Options& options() { return options_; }             ///< the options, to change them
+  const Options& options() const { return options_; } ///< the options
+  Solver_traits& solver_traits() { return solver_; }  ///< the linear algebra
 
   /// Minimizes `energy` starting from `x`, and leaves the result in `x`. The weights of
   /// `energy` are as given on return (the decayed ones are in the report).

@@ -84,6 +84,7 @@ std::size_t face_size(typename boost::graph_traits<PolygonMesh>::face_descriptor
 class Planarity_energy
 {
 public:
+  /// `Least_squares_energy_tag`: a model of `LeastSquaresEnergy`.
   using Category = Least_squares_energy_tag;
 
   /// \tparam PolygonMesh a model of `FaceListGraph`
@@ -116,13 +117,18 @@ public:
     }
   }
 
+  /// The planarity measure of the quads.
   Planarity_measure measure() const { return measure_; }
+  /// The quads measured.
   std::size_t number_of_quads() const { return quads_.size(); }
+  /// The faces of more than four sides measured (distances to their plane fit).
   std::size_t number_of_larger_polygons() const { return larger_polygons_; }
 
   /// One residual per quad (in face order), then \f$n - 3\f$ per larger polygon.
   std::size_t number_of_residuals() const { return quads_.size() + polygon_stencils_.size(); }
 
+  /// The residuals at the variables `x` into `r` (`number_of_residuals()` of them) and,
+  /// unless `jacobian` is null, their derivatives into `jacobian`.
   void evaluate(const Eigen::VectorXd& x, Eigen::Ref<Eigen::VectorXd> r, Jacobian_triplets* jacobian) const
   {
     const bool volume = measure_ == Planarity_measure::tetrahedron_volume;
@@ -164,6 +170,7 @@ private:
 class Incircle_energy
 {
 public:
+  /// `Least_squares_energy_tag`: a model of `LeastSquaresEnergy`.
   using Category = Least_squares_energy_tag;
 
   /// \param pm a model of `FaceListGraph`; only its combinatorics is read
@@ -182,6 +189,8 @@ public:
   /// One residual per quad, in face order.
   std::size_t number_of_residuals() const { return quads_.size(); }
 
+  /// The residuals at the variables `x` into `r` (`number_of_residuals()` of them) and,
+  /// unless `jacobian` is null, their derivatives into `jacobian`.
   void evaluate(const Eigen::VectorXd& x, Eigen::Ref<Eigen::VectorXd> r, Jacobian_triplets* jacobian) const
   {
     internal::evaluate_element_residuals<4, 1>(quads_, x, r, jacobian, [](std::size_t, const auto& p, auto* out) {
@@ -209,6 +218,7 @@ private:
 class Touching_incircles_energy
 {
 public:
+  /// `Least_squares_energy_tag`: a model of `LeastSquaresEnergy`.
   using Category = Least_squares_energy_tag;
 
   /// \param pm a model of `FaceListGraph` and `EdgeListGraph`; only its combinatorics is read
@@ -239,6 +249,8 @@ public:
   /// edge order.
   std::size_t number_of_residuals() const { return stencils_.size(); }
 
+  /// The residuals at the variables `x` into `r` (`number_of_residuals()` of them) and,
+  /// unless `jacobian` is null, their derivatives into `jacobian`.
   void evaluate(const Eigen::VectorXd& x, Eigen::Ref<Eigen::VectorXd> r, Jacobian_triplets* jacobian) const
   {
     internal::evaluate_element_residuals<6, 1>(stencils_, x, r, jacobian, [this](std::size_t e, const auto& p, auto* out) {
@@ -265,6 +277,7 @@ private:
 class Displacement_energy
 {
 public:
+  /// `Least_squares_energy_tag`: a model of `LeastSquaresEnergy`.
   using Category = Least_squares_energy_tag;
 
   /// \param pm a model of `VertexListGraph` and `HalfedgeListGraph`: its geometry is x0
@@ -288,8 +301,11 @@ public:
     }
   }
 
+  /// Three residuals per vertex.
   std::size_t number_of_residuals() const { return std::size_t(initial_.size()); }
 
+  /// The residuals at the variables `x` into `r` (`number_of_residuals()` of them) and,
+  /// unless `jacobian` is null, their derivatives into `jacobian`.
   void evaluate(const Eigen::VectorXd& x, Eigen::Ref<Eigen::VectorXd> r, Jacobian_triplets* jacobian) const
   {
     if(jacobian) jacobian->reserve(std::size_t(x.size()));
@@ -320,6 +336,7 @@ private:
 class Fairness_energy
 {
 public:
+  /// `Least_squares_energy_tag`: a model of `LeastSquaresEnergy`.
   using Category = Least_squares_energy_tag;
 
   /// \param pm a model of `FaceListGraph`; its geometry gives the local length scales
@@ -336,7 +353,7 @@ public:
     for(auto v : vertices(pm))
     {
       if(halfedge(v, pm) == boost::graph_traits<PolygonMesh>::null_halfedge()) continue;
-      std::vector<decltype(v)> around;
+      std::vector<typename boost::graph_traits<PolygonMesh>::vertex_descriptor> around;
       for(auto h : halfedges_around_target(halfedge(v, pm), pm)) around.push_back(source(h, pm));
       if(around.size() < 2) continue;
       const double scale = 1.0 / length[std::size_t(get(vim, v))];
@@ -373,6 +390,8 @@ public:
   /// Three residuals (x, y, z) per difference.
   std::size_t number_of_residuals() const { return 3 * centres_.size(); }
 
+  /// The residuals at the variables `x` into `r` (`number_of_residuals()` of them) and,
+  /// unless `jacobian` is null, their derivatives into `jacobian`.
   void evaluate(const Eigen::VectorXd& x, Eigen::Ref<Eigen::VectorXd> r, Jacobian_triplets* jacobian) const
   {
     for(std::size_t d = 0; d < centres_.size(); ++d)

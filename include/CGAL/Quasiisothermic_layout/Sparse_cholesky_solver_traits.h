@@ -25,7 +25,7 @@ namespace Quasiisothermic_layout {
 
 /// \ingroup PkgQuasiisothermicLayoutRef
 ///
-/// A model of `SparseLinearAlgebraWithFactorTraits_d` over an \ref thirdpartyEigen "Eigen"
+/// A model of `SparseLinearAlgebraWithFactorTraits_d` over an Eigen
 /// sparse Cholesky factorization that keeps the symbolic analysis (fill-reducing ordering
 /// and elimination tree) as long as the sparsity pattern of the matrix does not change.
 ///
@@ -43,12 +43,12 @@ template <class EigenCholesky = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double
 class Sparse_cholesky_solver_traits
 {
 public:
-  using Solver = EigenCholesky;
-  using NT = typename EigenCholesky::Scalar;
+  using Solver = EigenCholesky;               ///< the Eigen solver
+  using NT = typename EigenCholesky::Scalar;  ///< the number type
   /// The matrix is filled completely (both triangles); the factorization reads one.
   using Matrix = CGAL::Eigen_sparse_matrix<NT>;
-  using Vector = CGAL::Eigen_vector<NT>;
-  using Eigen_matrix = typename Matrix::EigenType;
+  using Vector = CGAL::Eigen_vector<NT>;           ///< the vector type
+  using Eigen_matrix = typename Matrix::EigenType; ///< the Eigen matrix inside `Matrix`
 
   Sparse_cholesky_solver_traits() : solver_(std::make_shared<EigenCholesky>()) { internal_quiet(*solver_); }
 

@@ -41,8 +41,10 @@ struct Gauss_bonnet_error : std::invalid_argument
 /// Gauss-Bonnet bookkeeping (Sec. 4.3).
 struct Boundary_angles_summary
 {
-  std::size_t boundary_vertices = 0;
-  double min_angle = 0, max_angle = 0, mean_angle = 0; ///< of the interior angles theta_j
+  std::size_t boundary_vertices = 0; ///< the number of boundary vertices
+  double min_angle = 0;  ///< the smallest interior angle \f$\theta_j\f$
+  double max_angle = 0;  ///< the largest \f$\theta_j\f$
+  double mean_angle = 0; ///< the mean \f$\theta_j\f$
   /// max over boundary vertices of |theta_j - surface angle sum at j|; at most pi/2
   double max_deviation_from_surface = 0;
   /// \f$\sum_j (\pi - \theta_j)\f$: the total geodesic curvature of the boundary in the layout
@@ -166,7 +168,7 @@ Boundary_angles_summary compute_boundary_angles(const TriangleMesh& tm, EdgeAngl
 struct Gauss_bonnet_balance
 {
   int cone_curvature_over_pi = 0;     ///< the total curvature of the cones, over pi
-  int required_cone_curvature_over_pi = 0;
+  int required_cone_curvature_over_pi = 0; ///< the total the boundary requires, over pi
   /// left side minus right side, radians; round-off when the cones fit
   double residual = 0;
 };

@@ -59,6 +59,7 @@ struct Curvature_line_singularity_parameters
   double localisation_radius = 3.0;
   /// Relative residual of the conjugate gradient solve of the smoothing.
   double solver_tolerance = 1e-10;
+  /// The largest number of conjugate gradient iterations of the smoothing.
   std::size_t max_solver_iterations = 5000;
 };
 
@@ -69,9 +70,9 @@ struct Curvature_line_singularity_parameters
 template <class VertexDescriptor>
 struct Curvature_line_singularity
 {
-  VertexDescriptor vertex;
-  int twice_index = 0;
-  bool on_boundary = false;
+  VertexDescriptor vertex;  ///< the vertex
+  int twice_index = 0;      ///< twice its index: +1 lemon or monstar, -1 star
+  bool on_boundary = false; ///< whether the vertex is on the boundary
   /// The modulus of the smoothed traceless curvature tensor around the vertex, relative to
   /// its mean over the mesh: small near an umbilic.
   double relative_anisotropy = 0;
@@ -91,8 +92,8 @@ struct Curvature_line_field_singularities
   int interior_twice_index = 0; ///< the same over interior vertices
   /// Largest distance of a computed index to its integer (round-off, about 1e-12).
   double index_rounding = 0;
-  std::size_t smoothing_iterations = 0;
-  double smoothing_residual = 0;
+  std::size_t smoothing_iterations = 0; ///< conjugate gradient iterations of the smoothing
+  double smoothing_residual = 0;        ///< the relative residual it reached
 };
 
 /// \ingroup PkgQuasiisothermicLayoutRef
@@ -107,7 +108,9 @@ struct Curvature_line_cones
   int cancelled = 0;        ///< singularities removed in clusters of zero net index
   int moved_inwards = 0;    ///< boundary singularities placed at an interior vertex
   int relocated = 0;        ///< cones moved to the vertex nearest the located umbilic
-  int removed = 0, added = 0; ///< reconciliation with the required total (see detect_curvature_line_cones())
+  /// Cones removed to reconcile the total with the required one (see detect_curvature_line_cones()).
+  int removed = 0;
+  int added = 0; ///< cones added for the same reason
 };
 
 namespace internal {
@@ -356,7 +359,12 @@ struct Curvature_line_smoothing_report
 ///
 /// \tparam VertexOutputDirectionMap a writable property map from vertices to a 3D vector
 ///         type constructible from three `double`
+/// \param tm the mesh
+/// \param kmax, kmin principal curvatures (only \f$|k_{max}-k_{min}|\f$ is used)
+/// \param dmax unit directions of maximal curvature
+/// \param smoothed_dmax receives the smoothed directions
 /// \param smoothing_length in mean edge lengths
+/// \param np optional `vertex_point_map`
 template <class TriangleMesh, class VertexCurvatureMap, class VertexDirectionMap, class VertexOutputDirectionMap,
           class NamedParameters = parameters::Default_named_parameters>
 Curvature_line_smoothing_report
@@ -420,9 +428,12 @@ smooth_curvature_line_field(const TriangleMesh& tm, VertexCurvatureMap kmax, Ver
 /// \tparam EdgeAngleMap a readable property map from edges to `double` (paper eq. 1)
 /// \tparam NamedParameters optional `vertex_point_map`
 ///
+/// \param tm the mesh
 /// \param kmax, kmin principal curvatures (only \f$|k_{max}-k_{min}|\f$ is used)
 /// \param dmax unit directions of maximal curvature (their sign is irrelevant)
 /// \param alpha line angle of every edge; only the boundary edges are read
+/// \param settings the smoothing of the field
+/// \param np optional `vertex_point_map`
 template <class TriangleMesh, class VertexCurvatureMap, class VertexDirectionMap, class EdgeAngleMap,
           class NamedParameters = parameters::Default_named_parameters>
 Curvature_line_field_singularities<typename boost::graph_traits<TriangleMesh>::vertex_descriptor>

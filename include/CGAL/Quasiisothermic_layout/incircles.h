@@ -30,10 +30,10 @@ namespace Quasiisothermic_layout {
 template <class GeomTraits>
 struct Face_incircle
 {
-  typename GeomTraits::Point_3 center;
+  typename GeomTraits::Point_3 center; ///< the centre
   /// Unit normal, oriented as the face.
   typename GeomTraits::Vector_3 normal;
-  double radius = 0;
+  double radius = 0; ///< the radius
   /// \f$\max_i |\mathrm{dist}(c, \ell_i) - r| / r\f$ over the 3D lines \f$\ell_i\f$ of the edges.
   double tangency_error = 0;
   /// \f$\max_i |\langle p_i - c, n\rangle| / r\f$ over the vertices: how far the face is from
@@ -56,6 +56,8 @@ struct Face_incircle
 /// radius).
 ///
 /// \tparam PolygonMesh a model of `FaceGraph`
+/// \param f the face
+/// \param pm the mesh
 /// \param np optional `vertex_point_map` and `geom_traits`
 template <class PolygonMesh, class NamedParameters = parameters::Default_named_parameters>
 std::optional<Face_incircle<typename GetGeomTraits<PolygonMesh, NamedParameters>::type>>
@@ -131,6 +133,8 @@ best_fitting_incircle(typename boost::graph_traits<PolygonMesh>::face_descriptor
 /// and whose vertices lie within `tolerance` times its radius of its plane.
 ///
 /// \tparam PolygonMesh a model of `FaceListGraph`
+/// \param pm the mesh
+/// \param tolerance the relative tolerance of the tangency, the touching and the planarity
 /// \param np optional `vertex_point_map` and `geom_traits`
 /// \return (face, incircle) pairs, in face order
 template <class PolygonMesh, class NamedParameters = parameters::Default_named_parameters>

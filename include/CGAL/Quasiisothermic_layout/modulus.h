@@ -24,10 +24,12 @@ namespace Quasiisothermic_layout {
 /// paper's Table 1 (radians).
 struct Modulus_statistics
 {
-  double mean = 0, max = 0;
+  double mean = 0;               ///< mean of Q over the edges
+  double max = 0;                ///< max of Q over the edges
   double standard_deviation = 0; ///< population standard deviation of Q over the edges
   double boundary_max = 0;       ///< max of Q over the boundary edges (zero by construction)
-  std::size_t edges = 0, boundary_edges = 0;
+  std::size_t edges = 0;          ///< the edges measured
+  std::size_t boundary_edges = 0; ///< the boundary edges among them
 };
 
 /// \ingroup PkgQuasiisothermicLayoutRef

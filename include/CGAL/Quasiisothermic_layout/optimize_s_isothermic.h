@@ -36,9 +36,9 @@ namespace Quasiisothermic_layout {
 /// The largest and the root-mean-square value of a set of residuals.
 struct Residual_statistics
 {
-  double max = 0;
-  double rms = 0;
-  std::size_t count = 0;
+  double max = 0;        ///< the largest absolute value
+  double rms = 0;        ///< the root mean square
+  std::size_t count = 0; ///< the number of residuals
 };
 
 /// \ingroup PkgQuasiisothermicLayoutRef
@@ -49,13 +49,23 @@ struct Residual_statistics
 /// distance between the two faces' touching points on an edge).
 struct S_isothermic_residuals
 {
-  /// On inner quads, i.e. quads with no border edge; touch on the edges of inner quads
-  /// whose other face is a triangle or a quad.
-  Residual_statistics planarity, incircle, touch;
-  /// On all faces (planarity of faces with 4 or more vertices, incircle of quads) and all
-  /// interior edges between triangles or quads.
-  Residual_statistics all_planarity, all_incircle, all_touch;
-  std::size_t inner_quads = 0;
+  /// \name On inner quads
+  /// Quads with no border edge; touch on the edges of inner quads whose other face is a
+  /// triangle or a quad.
+  /// @{
+  Residual_statistics planarity; ///< planarity of the inner quads
+  Residual_statistics incircle;  ///< incircle (Pitot) defect of the inner quads
+  Residual_statistics touch;     ///< touch defect on their edges
+  /// @}
+  /// \name On all faces
+  /// Planarity of faces with 4 or more vertices, incircle of quads, touch on all interior
+  /// edges between triangles or quads.
+  /// @{
+  Residual_statistics all_planarity; ///< planarity of every face of 4 or more vertices
+  Residual_statistics all_incircle;  ///< incircle defect of every quad
+  Residual_statistics all_touch;     ///< touch defect on every interior edge between triangles or quads
+  /// @}
+  std::size_t inner_quads = 0; ///< the number of inner quads
 };
 
 namespace internal {
@@ -111,6 +121,7 @@ bool is_inner_quad(typename boost::graph_traits<PolygonMesh>::face_descriptor f,
 /// Measures the S-isothermic residuals of `pm` (see `S_isothermic_residuals`).
 ///
 /// \tparam PolygonMesh a model of `FaceListGraph` and `EdgeListGraph`
+/// \param pm the mesh
 /// \param np optional `vertex_point_map`
 template <class PolygonMesh, class NamedParameters = parameters::Default_named_parameters>
 S_isothermic_residuals measure_s_isothermic_residuals(const PolygonMesh& pm,
@@ -180,14 +191,14 @@ S_isothermic_residuals measure_s_isothermic_residuals(const PolygonMesh& pm,
 /// the mesh.
 struct S_isothermic_options
 {
-  double planarity_weight = 1;
-  double incircle_weight = 1;
-  double touch_weight = 1;
+  double planarity_weight = 1; ///< weight of `Planarity_energy`, a constraint
+  double incircle_weight = 1;  ///< weight of `Incircle_energy`, a constraint
+  double touch_weight = 1;     ///< weight of `Touching_incircles_energy`, a constraint
   /// The initial weight of the closeness term; it decays by `closeness_decay` per
   /// iteration down to `closeness_floor` times itself.
   double closeness_weight = 1;
-  double closeness_decay = 0.1;
-  double closeness_floor = 0;
+  double closeness_decay = 0.1; ///< factor on the soft weights after every iteration
+  double closeness_floor = 0;   ///< the smallest soft weight, a fraction of the initial one
   /// The initial weight of the displacement term (`Displacement_energy`), which keeps
   /// vertices from sliding along the surface where nothing asks them to; it decays with
   /// the closeness term. 0 leaves it out.
@@ -195,6 +206,7 @@ struct S_isothermic_options
   /// The weight of the optional fairness term (`Fairness_energy`); 0 leaves it out. It
   /// decays with the closeness term.
   double fairness_weight = 0;
+  /// How `Planarity_energy` measures a quad.
   Planarity_measure planarity_measure = Planarity_measure::diagonal_distance;
   /// Border vertices within this many local edge lengths of the input's border follow it.
   double boundary_curve_distance = 0.05;
@@ -215,19 +227,24 @@ struct S_isothermic_options
 /// What `optimize_s_isothermic()` did.
 struct S_isothermic_report
 {
-  std::size_t vertices = 0, faces = 0, quads = 0, inner_quads = 0;
-  std::size_t vertices_on_boundary_curve = 0;
-  S_isothermic_residuals before, after;
-  /// The largest distance of a vertex to the reference surface, over the diagonal of the
-  /// reference's bounding box.
-  double max_distance_before = 0, max_distance_after = 0;
+  std::size_t vertices = 0;    ///< vertices of the mesh
+  std::size_t faces = 0;       ///< its faces
+  std::size_t quads = 0;       ///< its quads
+  std::size_t inner_quads = 0; ///< its quads with no border edge
+  std::size_t vertices_on_boundary_curve = 0; ///< border vertices that follow the reference's border curve
+  S_isothermic_residuals before; ///< the residuals of the input mesh
+  S_isothermic_residuals after;  ///< the residuals of the result
+  /// The largest distance of a vertex to the reference surface before, over the diagonal
+  /// of the reference's bounding box.
+  double max_distance_before = 0;
+  double max_distance_after = 0; ///< the same after
   /// The largest displacement of a vertex, over the same diagonal.
   double max_displacement = 0;
-  double reference_bbox_diagonal = 0;
+  double reference_bbox_diagonal = 0; ///< that diagonal
   /// Faces with an incircle within `S_isothermic_options::incircle_tolerance` after.
   std::size_t faces_with_incircle = 0;
-  Least_squares_optimizer_report optimization;
-  double seconds = 0;
+  Least_squares_optimizer_report optimization; ///< what the optimizer did, with the energy history
+  double seconds = 0; ///< wall-clock time
 };
 
 /// \ingroup PkgQuasiisothermicLayoutRef
@@ -258,6 +275,7 @@ struct S_isothermic_report
 /// \tparam TriangleMesh a model of `FaceListGraph` with triangle faces
 /// \param pm the quad mesh, optimized in place
 /// \param reference the surface to stay close to
+/// \param options the weights of the terms, the iteration and the user's further energies
 /// \param np_pm optional `vertex_point_map`, `vertex_index_map` and `geom_traits` of `pm`
 /// \param np_reference optional `vertex_point_map` of `reference`
 template <class SparseLinearAlgebraWithFactorTraits = Default_sparse_cholesky_solver_traits, class PolygonMesh,

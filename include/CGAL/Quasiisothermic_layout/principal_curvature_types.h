@@ -49,11 +49,11 @@ inline const char* method_name(Principal_curvature_method m)
 template <class Vector_3>
 struct Principal_curvature_frame
 {
-  double kmax = 0;
-  double kmin = 0;
-  Vector_3 dmax;
-  Vector_3 dmin;
-  Vector_3 normal;
+  double kmax = 0; ///< the maximal principal curvature
+  double kmin = 0; ///< the minimal principal curvature
+  Vector_3 dmax;   ///< the unit direction of maximal curvature
+  Vector_3 dmin;   ///< the unit direction of minimal curvature
+  Vector_3 normal; ///< the unit normal of the fitted surface, oriented as the faces
 };
 
 /// \ingroup PkgQuasiisothermicLayoutRef
@@ -62,8 +62,8 @@ struct Principal_curvature_frame
 /// estimator what it found about the noise. Lengths are in mean edge lengths of the mesh.
 struct Principal_curvature_report
 {
-  Principal_curvature_method method = Principal_curvature_method::adaptive_jet_fitting;
-  std::size_t vertices = 0;
+  Principal_curvature_method method = Principal_curvature_method::adaptive_jet_fitting; ///< the estimator
+  std::size_t vertices = 0;    ///< the vertices estimated
   double mean_edge_length = 0; ///< in the units of the mesh
   double seconds = 0;          ///< wall-clock time of the estimation
 

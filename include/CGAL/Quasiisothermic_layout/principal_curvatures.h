@@ -25,6 +25,7 @@ namespace Quasiisothermic_layout {
 /// Lengths are in mean edge lengths of the mesh.
 struct Principal_curvature_options
 {
+  /// The estimator.
   Principal_curvature_method method = Principal_curvature_method::adaptive_jet_fitting;
   /// Neighbourhood radius. 0 (the default) is automatic: a per-vertex choice for the
   /// adaptive estimator, k-rings (`rings`) for jet fitting, 4 for the normal cycle. A
@@ -59,6 +60,9 @@ struct Principal_curvature_options
 /// \tparam NamedParameters a sequence of named parameters
 ///
 /// \param tm the mesh; its face orientation gives the normal
+/// \param kmax, kmin receive the principal curvatures
+/// \param dmax, dmin receive the principal directions
+/// \param options the estimator and its parameters
 /// \param np optional: `vertex_point_map` (default: the internal one) and `geom_traits`
 ///        (default: the kernel of the points)
 /// \returns what the estimation did (`Principal_curvature_report`)

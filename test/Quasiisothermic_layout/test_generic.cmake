@@ -1,0 +1,18 @@
+# The genericity test: the whole pipeline on Surface_mesh (two kernels, a user-supplied
+# vertex point map), Polyhedron_3 and, when it is found, OpenMesh.
+qiso_add_test(test_generic test_generic.cpp)
+
+# OpenMesh by its header and its core library. (Debian 12's OpenMeshConfig.cmake points
+# at a wrong prefix, so neither config mode nor CGAL's FindOpenMesh find it there.) The
+# OpenMesh case is compiled only when the library is there; the other cases always are.
+find_path(QISO_OPENMESH_INCLUDE_DIR OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh)
+find_library(QISO_OPENMESH_LIBRARY OpenMeshCore)
+if(QISO_OPENMESH_INCLUDE_DIR AND QISO_OPENMESH_LIBRARY)
+  target_include_directories(test_generic PRIVATE ${QISO_OPENMESH_INCLUDE_DIR})
+  target_link_libraries(test_generic PRIVATE ${QISO_OPENMESH_LIBRARY})
+  target_compile_definitions(test_generic PRIVATE QISO_TEST_WITH_OPENMESH _USE_MATH_DEFINES NOMINMAX)
+  message(STATUS "test_generic: OpenMesh found (${QISO_OPENMESH_LIBRARY}), the pipeline is also tested on OpenMesh")
+else()
+  message(STATUS "test_generic: OpenMesh not found (Debian: libopenmesh-dev); the OpenMesh case of test_generic "
+                 "is not built")
+endif()
