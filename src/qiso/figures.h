@@ -72,7 +72,9 @@ inline void write_layout_figures(Pipeline& p, Output_files& out)
   const auto [uv, have_uv] = mesh.property_map<Mesh::Halfedge_index, Kernel::Point_2>("h:uv");
   const auto [alpha, have_alpha] = mesh.property_map<Mesh::Edge_index, double>("e:alpha");
   if(!have_uv || !have_alpha) throw std::runtime_error("the layout figures need 'h:uv' and 'e:alpha'");
-  const auto [seam, have_seam] = mesh.property_map<Mesh::Edge_index, bool>("e:seam");
+  const auto seam_map = mesh.property_map<Mesh::Edge_index, bool>("e:seam");
+  const auto seam = seam_map.first;
+  const bool have_seam = seam_map.second;
   auto is_cut = [&](Mesh::Edge_index e) { return mesh.is_border(e) || (have_seam && seam[e]); };
   const std::string name = internal::file_name(p.input.path);
 
