@@ -3,7 +3,7 @@
 //
 // Automatic cones and the seamless integer-grid layout: the singularities of the maximal
 // curvature line field become cones of curvature +-pi, with the total that the boundary
-// angles ask for; the quasiisothermic parameterization is then corrected so that the
+// angles ask for, the +pi ones on vertices inserted at their umbilics; the quasiisothermic parameterization is then corrected so that the
 // integer grid continues across every cut.
 //
 //   seamless_layout_with_automatic_cones [mesh.off [layout.obj]]
@@ -19,9 +19,11 @@
 #include <CGAL/Quasiisothermic_layout/curvature_line_angles.h>
 #include <CGAL/Quasiisothermic_layout/curvature_line_singularities.h>
 #include <CGAL/Quasiisothermic_layout/modulus.h>
+#include <CGAL/Quasiisothermic_layout/place_cones_at_umbilics.h>
 #include <CGAL/Quasiisothermic_layout/principal_curvatures.h>
 #include <CGAL/Quasiisothermic_layout/seamless_layout.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -59,16 +61,31 @@ int main(int argc, char** argv)
     QL::detect_curvature_line_cones(mesh, kmax, kmin, dmax, alpha, boundary.required_cone_curvature_over_pi);
   std::cout << "the boundary asks for cones of total curvature " << boundary.required_cone_curvature_over_pi
             << " pi; the curvature line field has " << detected.field.singularities.size() << " singularities\n";
-  for(const auto& c : detected.cones)
+
+  // Each +pi cone onto a vertex inserted at its located umbilic (the surface does not change);
+  // a new vertex takes its curvature data from the nearest corner of its triangle.
+  std::vector<QL::Cone<vertex_descriptor>> cones = detected.cones;
+  const auto placed = QL::place_cones_at_umbilics(mesh, cones, detected.umbilics);
+  for(const auto& inserted : placed.inserted)
+  {
+    const auto k = std::max_element(inserted.weights.begin(), inserted.weights.end()) - inserted.weights.begin();
+    const vertex_descriptor corner = inserted.corners[std::size_t(k)];
+    kmax[inserted.vertex] = kmax[corner];
+    kmin[inserted.vertex] = kmin[corner];
+    dmax[inserted.vertex] = dmax[corner];
+  }
+  QL::compute_curvature_line_angles(mesh, dmax, alpha); // the new edges get theirs
+  for(const auto& c : cones)
     std::cout << "  cone at vertex " << std::size_t(c.vertex) << ", curvature " << c.curvature_over_pi << " pi\n";
+  std::cout << placed.inserted.size() << " cones moved onto vertices inserted at their umbilics\n";
 
   // The parameterization with those cones, then the seamless correction.
   auto uv = mesh.add_property_map<Mesh::Halfedge_index, Kernel::Point_2>("h:uv").first;
   auto log_scale = mesh.add_property_map<vertex_descriptor, double>("v:log_scale").first;
   auto seam = mesh.add_property_map<Mesh::Edge_index, bool>("e:seam").first;
-  QL::Quasiisothermic_parameterization<Mesh>().parameterize(mesh, alpha, detected.cones, uv, log_scale, seam);
+  QL::Quasiisothermic_parameterization<Mesh>().parameterize(mesh, alpha, cones, uv, log_scale, seam);
   const double modulus_before = QL::compute_modulus(mesh, alpha, uv).mean;
-  const QL::Seamless_layout_report s = QL::make_seamless(mesh, uv, seam, detected.cones);
+  const QL::Seamless_layout_report s = QL::make_seamless(mesh, uv, seam, cones);
   const QL::Modulus_statistics modulus = QL::compute_modulus(mesh, alpha, uv);
   std::cout << "seam defect " << s.max_seam_defect_before << " -> " << s.max_seam_defect << " over " << s.seam_edges
             << " cut edges; mean modulus " << modulus_before << " -> " << modulus.mean

@@ -201,9 +201,15 @@ inline void prescan_off(std::istream& in, const std::string& name, std::size_t b
           continue;
         }
         ++numbers;
-        std::size_t digits = 0;
+        const std::size_t sign = (token[0] == '-' || token[0] == '+') ? 1 : 0;
+        std::size_t digits = sign;
         while(digits < token.size() && std::isdigit((unsigned char)token[digits])) ++digits;
-        if(digits == 0) continue;
+        if(digits == sign) continue;
+        if(token[0] == '-' && token.find_first_not_of("0", 1) < digits)
+          throw Input_error("'" + name + "' has a negative count (" + excerpt(token.substr(0, digits)) +
+                            ") in its OFF header");
+        token = token.substr(sign, digits - sign);
+        digits -= sign;
         if(digits > 12 || std::stoull(token.substr(0, digits)) > bytes)
           throw Input_error("'" + name + "' announces " + excerpt(token.substr(0, digits)) +
                             " elements in its OFF header but holds only " + std::to_string(bytes) +

@@ -15,6 +15,8 @@
 #include <new>
 #include <thread>
 
+#include <dlfcn.h>
+
 #ifdef CGAL_LINKED_WITH_TBB
 #include <tbb/global_control.h>
 #include <memory>
@@ -133,6 +135,14 @@ int run(const Options& options)
   return 0;
 }
 
+// CHOLMOD's supernodal factorizations run in the BLAS, whose own threads --threads bounds
+// too when the BLAS is OpenBLAS (looked up at run time: any BLAS may be the system's).
+void limit_blas_threads(int threads)
+{
+  using Set_threads = void (*)(int);
+  if(void* f = ::dlsym(RTLD_DEFAULT, "openblas_set_num_threads")) reinterpret_cast<Set_threads>(f)(threads);
+}
+
 } // namespace
 } // namespace qiso
 
@@ -165,6 +175,7 @@ int main(int argc, char** argv)
     threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                     std::size_t(options.threads));
 #endif
+  if(options.threads > 0) limit_blas_threads(options.threads);
   try
   {
     return run(options);

@@ -45,6 +45,7 @@ struct Options
   std::string curvature = "auto"; // auto | jet | normal-cycle
   double radius = 0;            // neighbourhood radius in mean edge lengths; 0: automatic
   std::string cones = "auto";   // auto | none | FILE
+  std::string cone_placement = "umbilic"; // umbilic | vertex: where automatic cones go
   double spacing = 0;           // grid spacing in mean edge lengths; 0: default
   long quads = 0;               // approximate face count; 0: use spacing
   std::string border = "straight"; // straight | exact: how the remesh closes the border cells
@@ -58,7 +59,8 @@ inline const char* usage_text()
 {
   return "usage: qiso [INPUT] [-o OUTDIR] [--stage curvature|layout|remesh|optimize]\n"
          "            [--curvature auto|jet|normal-cycle] [--radius R] [--cones auto|none|FILE]\n"
-         "            [--spacing H | --quads N] [--border straight|exact] [--threads N] [--quiet]\n"
+         "            [--cone-placement umbilic|vertex] [--spacing H | --quads N]\n"
+         "            [--border straight|exact] [--threads N] [--quiet]\n"
          "\n"
          "Curvature-aligned quad layout and S-isothermic optimisation of a triangulated disk.\n"
          "INPUT is an OFF, OBJ or PLY mesh; without it qiso runs on its bundled roof mesh.\n"
@@ -69,6 +71,8 @@ inline const char* usage_text()
          "  --radius R            estimator neighbourhood in mean edge lengths (default: adaptive)\n"
          "  --cones C             cone singularities: auto (default), none, or a file of lines\n"
          "                        'vertex_index curvature_over_pi'\n"
+         "  --cone-placement P    automatic cones at their located umbilics, on a vertex\n"
+         "                        inserted there (umbilic, default), or at the nearest vertex\n"
          "  --spacing H           quad grid spacing in mean input edge lengths\n"
          "  --quads N             approximate number of quads (instead of --spacing)\n"
          "  --border B            border panels: straight (default; chords between the grid\n"
@@ -135,6 +139,12 @@ inline Options parse_options(const std::vector<std::string>& args)
     }
     else if(a == "--radius") o.radius = internal::parse_positive_number(a, value());
     else if(a == "--cones") o.cones = value();
+    else if(a == "--cone-placement")
+    {
+      o.cone_placement = value();
+      if(o.cone_placement != "umbilic" && o.cone_placement != "vertex")
+        throw Usage_error("unknown cone placement '" + o.cone_placement + "' (umbilic or vertex)");
+    }
     else if(a == "--spacing") o.spacing = internal::parse_positive_number(a, value());
     else if(a == "--quads") o.quads = internal::parse_positive_integer(a, value());
     else if(a == "--border")

@@ -75,6 +75,16 @@ struct Pipeline
   Mesh s_isothermic;                                         // optimize stage
 };
 
+/// The number of a mesh vertex in qiso's outputs (cones.txt, report.json): its vertex in the
+/// input file. The vertices inserted at umbilics for the cones (--cone-placement umbilic) come
+/// after the file's vertices, in the order of their insertion, as they come after the input's
+/// vertices in layout.obj.
+inline std::size_t output_vertex_index(const Input_mesh& input, Mesh::Vertex_index v)
+{
+  const std::size_t i = std::size_t(v), read = input.file_vertex_of_mesh_vertex.size();
+  return i < read ? input.file_vertex_of_mesh_vertex[i] : input.file_vertices + (i - read);
+}
+
 /// Wall-clock timer for a stage.
 class Stopwatch
 {

@@ -14,11 +14,17 @@
 
 #include <CGAL/Quasiisothermic_layout/Cone.h>
 #include <CGAL/Quasiisothermic_layout/boundary_angles.h>
+#include <CGAL/Quasiisothermic_layout/curvature_line_angles.h>
 #include <CGAL/Quasiisothermic_layout/curvature_line_singularities.h>
+#include <CGAL/Quasiisothermic_layout/place_cones_at_umbilics.h>
 #include <CGAL/Quasiisothermic_layout/seamless_layout.h>
 
 #include <Eigen/SparseCholesky>
+#ifdef CGAL_QISO_USE_CHOLMOD
+#include <Eigen/CholmodSupport>
+#endif
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -43,14 +49,61 @@ Mesh::Property_map<Key, Value> required_map(const Mesh& mesh, const std::string&
   return map;
 }
 
+/// Curvature data at the vertices that place_cones_at_umbilics() inserted, interpolated
+/// from the corners of their triangles ("v:kmax", "v:kmin" affinely; "v:dmax" as a line, on
+/// doubled angles in the triangle's plane; "v:dmin" = dmax x n when present), and "e:alpha"
+/// of the new edges (those numbered from `old_edges` on) from the vertex directions.
+template <class Inserted>
+void interpolate_curvature_to_inserted_vertices(Mesh& mesh, const std::vector<Inserted>& inserted, std::size_t old_edges)
+{
+  const std::string who = "cone placement";
+  auto kmax = required_map<Mesh::Vertex_index, double>(mesh, "v:kmax", who);
+  auto kmin = required_map<Mesh::Vertex_index, double>(mesh, "v:kmin", who);
+  auto dmax = required_map<Mesh::Vertex_index, Kernel::Vector_3>(mesh, "v:dmax", who);
+  const auto [dmin, have_dmin] = mesh.property_map<Mesh::Vertex_index, Kernel::Vector_3>("v:dmin");
+  auto alpha = required_map<Mesh::Edge_index, double>(mesh, "e:alpha", who);
+  for(const Inserted& i : inserted)
+  {
+    const Kernel::Point_3 &a = mesh.point(i.corners[0]), &b = mesh.point(i.corners[1]), &c = mesh.point(i.corners[2]);
+    Kernel::Vector_3 n = CGAL::cross_product(b - a, c - a);
+    n = n / std::sqrt(n.squared_length());
+    const Kernel::Vector_3 e1 = (b - a) / std::sqrt((b - a).squared_length()), e2 = CGAL::cross_product(n, e1);
+    double k1 = 0, k2 = 0, re = 0, im = 0;
+    for(int k = 0; k < 3; ++k)
+    {
+      const Mesh::Vertex_index v = i.corners[std::size_t(k)];
+      const double w = i.weights[std::size_t(k)];
+      k1 += w * kmax[v];
+      k2 += w * kmin[v];
+      const double angle = std::atan2(dmax[v] * e2, dmax[v] * e1);
+      re += w * std::cos(2 * angle);
+      im += w * std::sin(2 * angle);
+    }
+    const double angle = 0.5 * std::atan2(im, re);
+    kmax[i.vertex] = k1;
+    kmin[i.vertex] = k2;
+    dmax[i.vertex] = std::cos(angle) * e1 + std::sin(angle) * e2;
+    if(have_dmin)
+    {
+      auto d = dmin;
+      d[i.vertex] = CGAL::cross_product(dmax[i.vertex], n);
+    }
+  }
+  std::vector<double> all(mesh.number_of_edges(), 0.0);
+  CGAL::Quasiisothermic_layout::compute_curvature_line_angles(mesh, dmax, CGAL::make_property_map(all));
+  for(std::size_t e = old_edges; e < mesh.number_of_edges(); ++e) alpha[Mesh::Edge_index(Mesh::size_type(e))] = all[e];
+}
+
 } // namespace internal
 
 /// The cones for --cones auto: one per singularity of the maximal curvature line field of
 /// "v:kmax", "v:kmin", "v:dmax", with the total that the boundary angles of "e:alpha" require.
+/// With --cone-placement umbilic, each cone whose umbilic was located moves onto a vertex
+/// inserted there (the mesh changes; the curvature maps are interpolated to the new vertex).
 inline Detected_cones detect_cones_for_pipeline(Pipeline& p)
 {
   namespace QL = CGAL::Quasiisothermic_layout;
-  const Mesh& mesh = p.input.mesh;
+  Mesh& mesh = p.input.mesh;
   const std::string who = "automatic cone detection";
   const auto kmax = internal::required_map<Mesh::Vertex_index, double>(mesh, "v:kmax", who);
   const auto kmin = internal::required_map<Mesh::Vertex_index, double>(mesh, "v:kmin", who);
@@ -68,6 +121,21 @@ inline Detected_cones detect_cones_for_pipeline(Pipeline& p)
   Detected_cones d;
   d.cones = found.cones;
   Json& r = d.report;
+  Json placement = Json::object();
+  placement["method"] = p.options.cone_placement;
+  if(p.options.cone_placement == "umbilic")
+  {
+    const std::size_t old_edges = mesh.number_of_edges();
+    const auto placed = QL::place_cones_at_umbilics(mesh, d.cones, found.umbilics);
+    internal::interpolate_curvature_to_inserted_vertices(mesh, placed.inserted, old_edges);
+    std::sort(d.cones.begin(), d.cones.end(), [](const auto& x, const auto& y) { return x.vertex < y.vertex; });
+    placement["located_umbilics"] = found.umbilics.size();
+    placement["inserted_vertices"] = placed.inserted.size();
+    placement["face_splits"] = placed.face_splits;
+    placement["edge_splits"] = placed.edge_splits;
+    placement["moved_to_corner"] = placed.moved_to_corner;
+    placement["kept"] = placed.kept;
+  }
   r["required_curvature_over_pi"] = boundary.required_cone_curvature_over_pi;
   r["total_curvature_over_pi"] = QL::total_curvature_over_pi(found.cones);
   // Gauss-Bonnet of the layout metric (paper eq. 5) with these cones: round-off.
@@ -79,6 +147,7 @@ inline Detected_cones detect_cones_for_pipeline(Pipeline& p)
   r["cancelled"] = found.cancelled;
   r["moved_inwards"] = found.moved_inwards;
   r["relocated_to_umbilic"] = found.relocated;
+  r["moved_to_higher_valence"] = found.moved_to_higher_valence;
   r["removed_to_fit_boundary"] = found.removed;
   r["added_to_fit_boundary"] = found.added;
   // How well the field is defined at all: on a nearly umbilic surface (a sphere) its
@@ -98,6 +167,7 @@ inline Detected_cones detect_cones_for_pipeline(Pipeline& p)
   r["cancellation_radius"] = settings.cancellation_radius;
   r["localisation_radius"] = settings.localisation_radius;
   r["smoothing_iterations"] = found.field.smoothing_iterations;
+  r["placement"] = std::move(placement);
   r["seconds"] = watch.seconds();
   return d;
 }
@@ -132,9 +202,24 @@ inline double refit_log_scale(Mesh& mesh, const Mesh::Property_map<Mesh::Halfedg
   }
   Eigen::SparseMatrix<double> A(n, n);
   A.setFromTriplets(triplets.begin(), triplets.end());
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
-  if(solver.info() != Eigen::Success) throw std::runtime_error("the log scale of the seamless layout cannot be fitted");
-  const Eigen::VectorXd u = solver.solve(b);
+  // A sums [1 1; 1 1] over the edges: positive definite, as a triangle mesh is not bipartite.
+  Eigen::VectorXd u;
+  bool solved = false;
+#ifdef CGAL_QISO_USE_CHOLMOD
+  {
+    Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> cholesky;
+    cholesky.cholmod().print = 0;
+    cholesky.compute(A);
+    if(cholesky.info() == Eigen::Success) u = cholesky.solve(b);
+    solved = cholesky.info() == Eigen::Success;
+  }
+#endif
+  if(!solved)
+  {
+    const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
+    if(ldlt.info() != Eigen::Success) throw std::runtime_error("the log scale of the seamless layout cannot be fitted");
+    u = ldlt.solve(b);
+  }
   double sum = 0;
   for(const auto& [i, j, rhs] : equations)
   {

@@ -209,7 +209,7 @@ inline void run_layout_stage(Pipeline& p, Output_files& out)
   for(const Layout_cone& c : cones)
   {
     Json item = Json::array();
-    item.push_back(p.input.file_vertex_of_mesh_vertex.at(std::size_t(c.vertex)));
+    item.push_back(output_vertex_index(p.input, c.vertex));
     item.push_back(c.curvature_over_pi);
     list.push_back(item);
   }
@@ -223,6 +223,13 @@ inline void run_layout_stage(Pipeline& p, Output_files& out)
   c["initial_max_angle_error"] = r.conformal.initial_max_angle_error;
   c["factorizations"] = r.conformal.factorizations;
   c["symbolic_analyses"] = r.conformal.symbolic_analyses;
+  c["linear_solver_iterations"] = r.conformal.linear_solver_iterations;
+  c["steps_with_earlier_factorization"] = r.conformal.steps_with_earlier_factorization;
+  c["gauss_bonnet_residual"] = r.conformal.gauss_bonnet_residual;
+  c["stopped_at_round_off"] = r.conformal.stopped_at_round_off;
+  c["angle_error_bound"] = r.conformal.angle_error_bound;
+  c["factorization_seconds"] = r.conformal.factorization_seconds;
+  c["energy_seconds"] = r.conformal.energy_seconds;
   c["line_search_halvings"] = r.conformal.line_search_halvings;
   c["degenerate_triangles"] = r.conformal.degenerate_triangles;
   c["degenerate_triangles_without_flips"] = r.conformal.degenerate_triangles_without_flips;
@@ -250,7 +257,7 @@ inline void run_layout_stage(Pipeline& p, Output_files& out)
 
   out.write("cones.txt", [&](std::ostream& os) {
     for(const Layout_cone& k : cones)
-      os << p.input.file_vertex_of_mesh_vertex.at(std::size_t(k.vertex)) << ' ' << k.curvature_over_pi << '\n';
+      os << output_vertex_index(p.input, k.vertex) << ' ' << k.curvature_over_pi << '\n';
   });
   out.write("layout.obj", [&](std::ostream& os) { write_layout_obj(os, mesh, uv); });
   write_layout_figures(p, out);

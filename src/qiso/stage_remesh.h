@@ -144,7 +144,7 @@ inline void run_remesh_stage(Pipeline& p, Output_files& out)
   for(const auto& c : report.cones)
   {
     Json j = Json::object();
-    j["vertex"] = p.input.file_vertex_of_mesh_vertex.at(std::size_t(c.vertex)); // in file order, as in cones.txt
+    j["vertex"] = output_vertex_index(p.input, c.vertex); // in file order, as in cones.txt
     j["curvature_over_pi"] = c.curvature_over_pi;
     if(c.is_quad_mesh_vertex) j["quad_mesh_vertex_valence"] = c.valence_or_sides;
     else j["face_sides"] = c.valence_or_sides;

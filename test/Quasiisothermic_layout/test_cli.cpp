@@ -524,6 +524,11 @@ TEST_F(Cli, HugeCounts)
   expect_refused(file("huge_header.off", "OFF\n2000000000 2000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
                  {"announces 2000000000", "OFF header"});
   expect_refused(file("huge_faces.off", "OFF\n3 2000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), {"announces"});
+  // A negative edge count on the next line, which CGAL's header parser doubles in int
+  // arithmetic (found by the fuzzer).
+  expect_refused(file("negative_edges.off", std::string("\0OFF\n16 18 \n-01333333334 -1000000.0 -1805x 165\n", 47)),
+                 {"negative count", "OFF header"});
+  expect_refused(file("negative_faces.off", "OFF\n3 -1 0\n0 0 0\n1 0 0\n0 1 0\n"), {"negative count"});
   expect_refused(file("huge_header.ply", "ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\n"
                                          "property float y\nproperty float z\nelement face 1\n"
                                          "property list uchar int vertex_indices\nend_header\n0 0 0\n"),

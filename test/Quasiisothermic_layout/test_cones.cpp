@@ -17,6 +17,7 @@
 #include <CGAL/Quasiisothermic_layout/curvature_line_singularities.h>
 #include <CGAL/Quasiisothermic_layout/cut_graph.h>
 #include <CGAL/Quasiisothermic_layout/modulus.h>
+#include <CGAL/Quasiisothermic_layout/place_cones_at_umbilics.h>
 #include <CGAL/Quasiisothermic_layout/principal_curvatures.h>
 #include <CGAL/Quasiisothermic_layout/seamless_layout.h>
 
@@ -54,7 +55,7 @@ struct Field_mesh
 {
   Mesh mesh;
   Mesh::Property_map<vertex_descriptor, double> kmax, kmin;
-  Mesh::Property_map<vertex_descriptor, Kernel::Vector_3> dmax;
+  Mesh::Property_map<vertex_descriptor, Kernel::Vector_3> dmax, dmin;
   Mesh::Property_map<edge_descriptor, double> alpha;
   double mean_edge_length = 0;
 
@@ -64,6 +65,7 @@ struct Field_mesh
     kmax = mesh.add_property_map<vertex_descriptor, double>("v:kmax", 0).first;
     kmin = mesh.add_property_map<vertex_descriptor, double>("v:kmin", 0).first;
     dmax = mesh.add_property_map<vertex_descriptor, Kernel::Vector_3>("v:dmax", CGAL::NULL_VECTOR).first;
+    dmin = mesh.add_property_map<vertex_descriptor, Kernel::Vector_3>("v:dmin", CGAL::NULL_VECTOR).first;
     alpha = mesh.add_property_map<edge_descriptor, double>("e:alpha", 0).first;
     mean_edge_length = ref.mean_edge_length();
     for(vertex_descriptor v : mesh.vertices())
@@ -72,6 +74,7 @@ struct Field_mesh
       put(kmax, v, f.kmax);
       put(kmin, v, f.kmin);
       put(dmax, v, to_cgal(f.dmax));
+      put(dmin, v, to_cgal(f.dmin));
     }
     update_alpha();
   }
@@ -635,16 +638,23 @@ struct Layout_result
   QL::Seamless_layout_report seamless;
 };
 
-/// Cones from the exact field, the layout with them, and its seamless correction.
+/// Cones from the exact field (the positive ones at vertices inserted at their umbilics, as
+/// qiso places them, unless `at_vertices`), the layout with them, and its seamless correction.
 Layout_result seamless_layout(Field_mesh& m, Halfedge_uv& uv, Mesh::Property_map<edge_descriptor, bool>& seam,
-                              double spacing)
+                              double spacing, bool at_vertices = false)
 {
   Layout_result r;
   std::vector<double> theta(m.mesh.number_of_vertices());
   const auto boundary = QL::compute_boundary_angles(m.mesh, m.alpha, CGAL::make_property_map(theta));
-  r.cones = QL::detect_curvature_line_cones(m.mesh, m.kmax, m.kmin, m.dmax, m.alpha,
-                                            boundary.required_cone_curvature_over_pi)
-              .cones;
+  const auto found = QL::detect_curvature_line_cones(m.mesh, m.kmax, m.kmin, m.dmax, m.alpha,
+                                                     boundary.required_cone_curvature_over_pi);
+  r.cones = found.cones;
+  if(!at_vertices)
+  {
+    const std::size_t old_edges = m.mesh.number_of_edges();
+    const auto placed = QL::place_cones_at_umbilics(m.mesh, r.cones, found.umbilics);
+    qiso::internal::interpolate_curvature_to_inserted_vertices(m.mesh, placed.inserted, old_edges);
+  }
   auto log_scale = m.mesh.add_property_map<vertex_descriptor, double>("v:log_scale", 0).first;
   QL::Parameterization_options options;
   options.spacing_in_mean_edge_lengths = spacing;
@@ -661,13 +671,12 @@ Layout_result seamless_layout(Field_mesh& m, Halfedge_uv& uv, Mesh::Property_map
 TEST(SeamlessLayout, TransitionsConesAndBoundaryOnTheReferenceSurfaces)
 {
   // Mean modulus targets against the exact directions (the layout is fed exact directions).
-  // The ellipsoid's is 0.014, not 0.01: on this mesh the interior vertex nearest to one of
-  // its umbilics is 0.64 mean edge lengths away, and the cone's offset from the umbilic
-  // leaves an error that decays only like 1/r (measured: 0.0126 before the correction with
-  // the cones at the nearest vertices, the best of all 3x3 choices among the three nearest;
-  // 0.008 on the mesh of seed 2, 0.004 at 6000 vertices).
+  // The +pi cones are at vertices inserted at their umbilics: on this ellipsoid the interior
+  // vertex nearest to one umbilic is 0.64 mean edge lengths away, and a cone there leaves an
+  // error that decays only like 1/r (mean modulus 0.0126 with the cones at the nearest
+  // vertices; see ConePlacement below).
   const std::map<std::string, double> mean_modulus_target = {
-    {"paraboloid", 0.02}, {"ellipsoid", 0.014}, {"roof", 0.15}, {"enneper", 0.002}};
+    {"paraboloid", 0.02}, {"ellipsoid", 0.01}, {"roof", 0.15}, {"enneper", 0.002}};
   for(const auto& [name, target] : mean_modulus_target)
   {
     const Reference_mesh ref = make_reference_mesh(name, 3000);
@@ -725,6 +734,91 @@ TEST(SeamlessLayout, TransitionsConesAndBoundaryOnTheReferenceSurfaces)
       EXPECT_LE(s.max_displacement, 1e-9) << name << ": nothing to correct";
     }
   }
+}
+
+TEST(ConePlacement, InsertedVerticesLieOnTheSurfaceAtTheExactUmbilics)
+{
+  for(const std::string name : {"paraboloid", "ellipsoid", "roof"})
+  {
+    const Reference_mesh ref = make_reference_mesh(name, 3000);
+    Field_mesh m(ref);
+    std::vector<double> theta(m.mesh.number_of_vertices());
+    const auto boundary = QL::compute_boundary_angles(m.mesh, m.alpha, CGAL::make_property_map(theta));
+    const auto found = QL::detect_curvature_line_cones(m.mesh, m.kmax, m.kmin, m.dmax, m.alpha,
+                                                       boundary.required_cone_curvature_over_pi);
+    auto area = [](const Mesh& mesh) {
+      double a = 0;
+      for(auto f : mesh.faces())
+      {
+        const auto h = mesh.halfedge(f);
+        a += std::sqrt(CGAL::squared_area(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)),
+                                          mesh.point(mesh.target(mesh.next(h)))));
+      }
+      return a;
+    };
+    const double area_before = area(m.mesh);
+    const std::size_t vertices_before = m.mesh.number_of_vertices();
+    auto nearest_umbilic = [&](const Vec3& p) {
+      double d = 1e300;
+      for(const Umbilic& u : ref.umbilics) d = std::min(d, (p - u.position).norm());
+      return d / ref.mean_edge_length();
+    };
+    std::vector<double> before;
+    for(const auto& c : found.cones)
+      if(c.curvature_over_pi > 0) before.push_back(nearest_umbilic(m.point(c.vertex)));
+    std::vector<QL::Cone<vertex_descriptor>> cones = found.cones;
+    const auto placed = QL::place_cones_at_umbilics(m.mesh, cones, found.umbilics);
+
+    // Valid triangles, the same surface: every new vertex on its triangle, the area unchanged.
+    EXPECT_TRUE(CGAL::is_valid_polygon_mesh(m.mesh)) << name;
+    EXPECT_TRUE(CGAL::is_triangle_mesh(m.mesh)) << name;
+    EXPECT_EQ(m.mesh.number_of_vertices(), vertices_before + placed.inserted.size()) << name;
+    EXPECT_NEAR(area(m.mesh), area_before, 1e-12 * area_before) << name;
+    for(const auto& i : placed.inserted)
+    {
+      EXPECT_GE(std::size_t(i.vertex), vertices_before) << name << ": new vertices come last";
+      double sum = 0;
+      Vec3 p = Vec3::Zero();
+      for(int k = 0; k < 3; ++k)
+      {
+        EXPECT_GE(i.weights[std::size_t(k)], 0.0);
+        sum += i.weights[std::size_t(k)];
+        p += i.weights[std::size_t(k)] * m.point(i.corners[std::size_t(k)]);
+      }
+      EXPECT_NEAR(sum, 1.0, 1e-12);
+      EXPECT_LE((p - m.point(i.vertex)).norm(), 1e-12 * ref.bbox_diagonal()) << name;
+    }
+    // The +pi cones now sit at their umbilics (up to the error of the located zero), much
+    // nearer than the vertices they were at; the -pi cones stay.
+    std::vector<double> after;
+    for(const auto& c : cones)
+      if(c.curvature_over_pi > 0) after.push_back(nearest_umbilic(m.point(c.vertex)));
+    ASSERT_EQ(after.size(), before.size());
+    EXPECT_EQ(placed.inserted.size() + placed.moved_to_corner, after.size()) << name;
+    for(std::size_t k = 0; k < after.size(); ++k)
+    {
+      std::cout << name << ": +pi cone " << k << " at " << before[k] << " -> " << after[k]
+                << " mean edge lengths from its umbilic\n";
+      EXPECT_LE(after[k], 0.15) << name;
+      EXPECT_LE(after[k], before[k]) << name;
+    }
+    for(const auto& c : cones)
+      if(c.curvature_over_pi < 0) EXPECT_LT(std::size_t(c.vertex), vertices_before) << name;
+  }
+
+  // The layout's mean modulus on the ellipsoid, against the exact directions, both ways.
+  double mean[2];
+  for(int at_vertices = 0; at_vertices < 2; ++at_vertices)
+  {
+    const Reference_mesh ref = make_reference_mesh("ellipsoid", 3000);
+    Field_mesh m(ref);
+    auto uv = m.mesh.add_property_map<Mesh::Halfedge_index, Kernel::Point_2>("h:uv").first;
+    auto seam = m.mesh.add_property_map<edge_descriptor, bool>("e:seam", false).first;
+    mean[at_vertices] = seamless_layout(m, uv, seam, 0, at_vertices == 1).modulus_after.mean;
+  }
+  std::cout << "ellipsoid: mean modulus " << mean[1] << " with the cones at the nearest vertices, " << mean[0]
+            << " at vertices inserted at the umbilics\n";
+  EXPECT_LT(mean[0], 0.5 * mean[1]);
 }
 
 TEST(SeamlessLayout, AlreadySeamlessLayoutsStayAndMismatchedCutsAreRefused)

@@ -320,6 +320,39 @@ TEST(ConformalEnergy, TriangleAnglesFromLengths)
   EXPECT_EQ(cot[0] + cot[1] + cot[2], 0);
 }
 
+TEST(ConformalEnergy, TriangleAnglesAddUpToPiAndMatchTheLawOfCosines)
+{
+  // The largest angle is pi minus the other two: the three add up to pi (as rounded to
+  // double) up to about one rounding, without a bias that would add up over a million
+  // triangles; each angle and cotangent agrees with the law of cosines.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> uni(0.05, 1.0);
+  const int count = 200000;
+  long double bias = 0;
+  double worst_sum = 0, worst_angle = 0, worst_cot = 0;
+  for(int k = 0; k < count; ++k)
+  {
+    const std::array<double, 3> l{uni(rng), uni(rng), uni(rng)};
+    std::array<double, 3> angle, cot;
+    if(!QL::internal::triangle_angles_from_lengths(l, angle, cot)) continue;
+    const double sum = angle[0] + angle[1] + angle[2];
+    worst_sum = std::max(worst_sum, std::abs(sum - pi));
+    bias += (static_cast<long double>(angle[0]) + angle[1] + angle[2]) - pi;
+    for(int i = 0; i < 3; ++i)
+    {
+      const double a = l[i], b = l[(i + 1) % 3], c = l[(i + 2) % 3];
+      const double cosine = (b * b + c * c - a * a) / (2 * b * c);
+      if(std::abs(cosine) > 0.99) continue; // acos is ill-conditioned there
+      worst_angle = std::max(worst_angle, std::abs(angle[i] - std::acos(cosine)));
+      worst_cot = std::max(worst_cot, std::abs(cot[i] - cosine / std::sqrt(1 - cosine * cosine)) / (1 + std::abs(cot[i])));
+    }
+  }
+  EXPECT_LE(worst_sum, 4.5e-16) << "at most about one rounding of pi";
+  EXPECT_LT(std::abs(double(bias)), 2e-13) << "no bias: random roundings add up to about sqrt(count) ulps";
+  EXPECT_LT(worst_angle, 1e-12);
+  EXPECT_LT(worst_cot, 1e-11);
+}
+
 TEST(ConformalEnergy, GradientAndHessianMatchFiniteDifferences)
 {
   Energy_fixture fx(reference("enneper", 300));
@@ -467,7 +500,8 @@ TEST(ConformalSolver, SolverTraitsModelsAgreeAndReuseTheAnalysis)
   const auto ub = run(QL::Discrete_conformal_map_solver<Mesh, CGAL::Eigen_solver_traits<Eigen::SimplicialLDLT<Eigen_matrix>>>(), b);
   const auto uc = run(QL::Discrete_conformal_map_solver<Mesh>(), c);
   EXPECT_EQ(a.symbolic_analyses, 1u);
-  EXPECT_EQ(a.factorizations, a.iterations);
+  EXPECT_GE(a.factorizations, 1u);
+  EXPECT_LE(a.factorizations, a.iterations);
   EXPECT_EQ(b.symbolic_analyses, b.factorizations) << "CGAL's traits analyse in every factorization";
   EXPECT_EQ(c.symbolic_analyses, 1u);
   for(std::size_t i = 0; i < ua.size(); ++i)
@@ -523,6 +557,214 @@ TEST(ConformalSolver, FailsWithAClearError)
   {
     EXPECT_NE(std::string(e.what()).find("Newton steps"), std::string::npos) << e.what();
   }
+}
+
+namespace {
+
+// A model of SparseLinearAlgebraWithFactorTraits_d whose matrix exposes nothing but the
+// concept (no Eigen storage), so that the solver takes its generic path: a fresh matrix
+// filled through add_coef for every factorization.
+struct Plain_ldlt_traits
+{
+  using NT = double;
+  using Vector = CGAL::Eigen_vector<double>;
+  class Matrix
+  {
+  public:
+    explicit Matrix(int dimension) : n_(dimension) {}
+    Matrix(int rows, int columns) : n_(rows) { CGAL_assertion(rows == columns); }
+    int row_dimension() const { return n_; }
+    int column_dimension() const { return n_; }
+    void add_coef(std::size_t i, std::size_t j, double v) { entries_.emplace_back(int(i), int(j), v); }
+    void set_coef(std::size_t i, std::size_t j, double v, bool = false) { add_coef(i, j, v - get_coef(i, j)); }
+    double get_coef(std::size_t i, std::size_t j) const
+    {
+      double sum = 0;
+      for(const auto& t : entries_)
+        if(t.row() == int(i) && t.col() == int(j)) sum += t.value();
+      return sum;
+    }
+    const std::vector<Eigen::Triplet<double>>& entries() const { return entries_; }
+
+  private:
+    int n_;
+    std::vector<Eigen::Triplet<double>> entries_;
+  };
+
+  std::shared_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> ldlt =
+    std::make_shared<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>();
+
+  bool factor(const Matrix& A, double& D)
+  {
+    D = 1;
+    Eigen::SparseMatrix<double> M(A.row_dimension(), A.column_dimension());
+    M.setFromTriplets(A.entries().begin(), A.entries().end());
+    ldlt->compute(M);
+    return ldlt->info() == Eigen::Success;
+  }
+  bool linear_solver(const Vector& B, Vector& X)
+  {
+    X.eigen_object() = ldlt->solve(B.eigen_object());
+    return ldlt->info() == Eigen::Success;
+  }
+  bool linear_solver(const Matrix& A, const Vector& B, Vector& X, double& D) { return factor(A, D) && linear_solver(B, X); }
+};
+
+// The roof with a cone at each exact umbilic and the curvature line boundary angles, as
+// arrays for the solver: the initial angle error is pi at the cones.
+struct Roof_problem
+{
+  std::unique_ptr<Laid_out> laid;
+  std::unique_ptr<QL::internal::Corner_table<Mesh>> table;
+  std::vector<double> log_length, target;
+
+  explicit Roof_problem(int vertices)
+  {
+    const Reference_mesh& ref = reference("roof", vertices);
+    laid = prepare(ref);
+    table = std::make_unique<QL::internal::Corner_table<Mesh>>(laid->mesh);
+    std::vector<double> theta(table->number_of_vertices(), 2 * pi);
+    auto theta_map = boost::make_iterator_property_map(theta.begin(), get(CGAL::vertex_index, laid->mesh));
+    QL::compute_boundary_angles(laid->mesh, laid->alpha, theta_map);
+    for(const Cone& c : cones_at_umbilics(ref, laid->mesh)) theta[std::size_t(c.vertex)] = 2 * pi - c.curvature_over_pi * pi;
+    target = theta;
+    log_length.resize(table->number_of_edges());
+    for(std::size_t e = 0; e < log_length.size(); ++e)
+      log_length[e] = std::log((ref.points[table->edge_vertices[e][0]] - ref.points[table->edge_vertices[e][1]]).norm());
+  }
+
+  template <class Solver>
+  QL::Conformal_solve_report solve(Solver& solver, std::vector<double>& u) const
+  {
+    u.assign(target.size(), 0.0);
+    return solver.solve(table->corner_vertex, table->opposite_edge, log_length, target, u);
+  }
+};
+
+} // namespace
+
+TEST(ConformalSolver, ReusesTheFactorizationAcrossNewtonStepsWithAnyTraits)
+{
+  const Roof_problem roof(3000);
+  std::vector<double> u_reuse, u_fresh, u_plain, u_plain_fresh;
+
+  QL::Discrete_conformal_map_solver<Mesh> reuse;
+  const QL::Conformal_solve_report a = roof.solve(reuse, u_reuse);
+  QL::Discrete_conformal_map_solver<Mesh> fresh;
+  fresh.set_max_iterations_with_earlier_factorization(0);
+  const QL::Conformal_solve_report b = roof.solve(fresh, u_fresh);
+  QL::Discrete_conformal_map_solver<Mesh, Plain_ldlt_traits> plain;
+  const QL::Conformal_solve_report c = roof.solve(plain, u_plain);
+  QL::Discrete_conformal_map_solver<Mesh, Plain_ldlt_traits> plain_fresh;
+  plain_fresh.set_max_iterations_with_earlier_factorization(0);
+  const QL::Conformal_solve_report d = roof.solve(plain_fresh, u_plain_fresh);
+
+  std::printf("[reuse] %s: %zu Newton steps, %zu factorizations, %zu back-substitutions, %zu steps with an earlier "
+              "factorization; without reuse %zu factorizations\n",
+              a.solver.c_str(), a.iterations, a.factorizations, a.linear_solver_iterations,
+              a.steps_with_earlier_factorization, b.factorizations);
+  for(const auto* r : {&a, &b, &c, &d})
+  {
+    EXPECT_GT(r->initial_max_angle_error, 3) << "the cones start at an error of pi";
+    EXPECT_LE(r->max_angle_error, 1e-10);
+    EXPECT_LE(r->iterations, 10u);
+    EXPECT_GE(r->linear_solver_iterations, r->iterations);
+    EXPECT_FALSE(r->stopped_at_round_off);
+    EXPECT_EQ(r->angle_error_bound, 0);
+  }
+  // With reuse, most steps need no new factorization; without, every step factorizes.
+  EXPECT_GE(a.steps_with_earlier_factorization, 1u);
+  EXPECT_LT(a.factorizations, a.iterations);
+  EXPECT_EQ(a.factorizations + a.steps_with_earlier_factorization, a.iterations);
+  EXPECT_EQ(a.symbolic_analyses, 1u);
+  EXPECT_EQ(b.factorizations, b.iterations);
+  EXPECT_EQ(b.steps_with_earlier_factorization, 0u);
+  EXPECT_EQ(b.symbolic_analyses, 1u);
+  // The generic path (matrix through add_coef only) counts its own factorizations, each
+  // with its ordering.
+  EXPECT_GE(c.steps_with_earlier_factorization, 1u);
+  EXPECT_EQ(c.factorizations + c.steps_with_earlier_factorization, c.iterations);
+  EXPECT_EQ(d.factorizations, d.iterations);
+  // All four find the same scale factors (the same vertex keeps u = 0).
+  for(std::size_t i = 0; i < u_reuse.size(); ++i)
+  {
+    ASSERT_NEAR(u_reuse[i], u_fresh[i], 1e-9) << i;
+    ASSERT_NEAR(u_reuse[i], u_plain[i], 1e-9) << i;
+    ASSERT_NEAR(u_reuse[i], u_plain_fresh[i], 1e-9) << i;
+  }
+  // The solution has the target angle sums.
+  QL::internal::Conformal_energy energy(roof.table->corner_vertex, roof.table->opposite_edge, roof.log_length, roof.target);
+  QL::internal::Conformal_evaluation at;
+  energy.evaluate(u_reuse, at, false);
+  for(double g : at.gradient) ASSERT_LE(std::abs(g), 1e-10);
+}
+
+TEST(ConformalSolver, SpreadsTheGaussBonnetResidualOfTheTargets)
+{
+  // The accurate residual: a million interior-like targets 2 pi (rounded) over two million
+  // triangles balance exactly, which naive summation misses by about 1e-10.
+  std::vector<double> theta(1000000, 2 * pi);
+  EXPECT_LE(std::abs(QL::internal::gauss_bonnet_residual(theta, 2000000)), 1e-15);
+  theta[17] += 3e-12;
+  EXPECT_NEAR(QL::internal::gauss_bonnet_residual(theta, 2000000), 3e-12, 1e-15);
+
+  // A flat mesh with its own angle sums, one target raised by 5e-9: within the accepted
+  // Gauss-Bonnet residual, far above the tolerance. The solver spreads it over all
+  // vertices (5e-9 / n each) instead of leaving it at the vertex of fixed u.
+  const Reference_mesh& ref = reference("enneper", 2000);
+  Reference_mesh flat = ref;
+  for(std::size_t i = 0; i < flat.points.size(); ++i) flat.points[i] = Vec3(ref.parameters[i].x(), ref.parameters[i].y(), 0);
+  Mesh mesh;
+  Reference_surfaces::copy_to_polygon_mesh(flat, mesh);
+  const QL::internal::Corner_table<Mesh> table(mesh);
+  const std::size_t n = table.number_of_vertices();
+  std::vector<double> log_length(table.number_of_edges()), target(n);
+  for(std::size_t e = 0; e < log_length.size(); ++e)
+    log_length[e] = std::log((flat.points[table.edge_vertices[e][0]] - flat.points[table.edge_vertices[e][1]]).norm());
+  for(auto v : mesh.vertices()) target[v] = QL::internal::surface_angle_sum(v, mesh, mesh.points());
+  const double raise = 5e-9;
+  for(std::size_t i : {std::size_t(0), n - 1}) // once away from the fixed vertex (n - 1), once at it
+  {
+    std::vector<double> raised = target, u(n, 0.0);
+    raised[i] += raise;
+    QL::Discrete_conformal_map_solver<Mesh> solver;
+    const QL::Conformal_solve_report r = solver.solve(table.corner_vertex, table.opposite_edge, log_length, raised, u);
+    EXPECT_NEAR(r.gauss_bonnet_residual, raise, 1e-12);
+    EXPECT_LE(r.max_angle_error, 1e-10);
+    QL::internal::Conformal_energy energy(table.corner_vertex, table.opposite_edge, log_length, raised);
+    QL::internal::Conformal_evaluation at;
+    energy.evaluate(u, at, false);
+    for(std::size_t j = 0; j < n; ++j) ASSERT_NEAR(at.gradient[j], raise / double(n), 1e-10) << "vertex " << j;
+  }
+}
+
+TEST(ConformalSolver, StopsAtTheRoundOffOfTheAngleSumsAndSaysSo)
+{
+  // A tolerance below what double precision resolves: the solve stops once the error no
+  // longer decreases, within its round-off bound, and reports it; it does not throw or
+  // run to the iteration limit.
+  const Roof_problem roof(3000);
+  std::vector<double> u;
+  QL::Discrete_conformal_map_solver<Mesh> solver(1e-18, 30);
+  const QL::Conformal_solve_report r = roof.solve(solver, u);
+  std::printf("[round-off] stopped after %zu Newton steps at a max angle error of %.3g, bound %.3g\n", r.iterations,
+              r.max_angle_error, r.angle_error_bound);
+  EXPECT_TRUE(r.stopped_at_round_off);
+  EXPECT_GT(r.max_angle_error, 1e-18);
+  EXPECT_GT(r.angle_error_bound, 0);
+  EXPECT_LT(r.angle_error_bound, 1e-12) << "a bound of the round-off, not of the discretization";
+  EXPECT_LE(r.max_angle_error, 4 * r.angle_error_bound);
+  EXPECT_LT(r.iterations, 30u);
+  // The bound is a bound: a perturbation of u by one rounding changes the angle sums by
+  // less than it.
+  QL::internal::Conformal_energy energy(roof.table->corner_vertex, roof.table->opposite_edge, roof.log_length, roof.target);
+  QL::internal::Conformal_evaluation at, perturbed;
+  energy.evaluate(u, at, false);
+  std::vector<double> v = u;
+  for(std::size_t i = 0; i < v.size(); ++i) v[i] = i % 2 ? std::nextafter(v[i], 1e300) : std::nextafter(v[i], -1e300);
+  energy.evaluate(v, perturbed, false);
+  const std::vector<double> bound = energy.angle_error_round_off_bounds(u);
+  for(std::size_t i = 0; i < v.size(); ++i) ASSERT_LE(std::abs(perturbed.gradient[i] - at.gradient[i]), bound[i]) << i;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -938,13 +1180,16 @@ std::unique_ptr<Stage_run> stage_pipeline(const std::string& name, const std::st
   run->p.options.quiet = true;
   run->p.progress = qiso::Progress(true);
   qiso::Mesh& m = run->p.input.mesh;
+  // What the curvature stage hands on, from the exact frames.
   auto dmax = m.add_property_map<qiso::Mesh::Vertex_index, Kernel::Vector_3>("v:dmax").first;
+  auto dmin = m.add_property_map<qiso::Mesh::Vertex_index, Kernel::Vector_3>("v:dmin").first;
   auto kmax = m.add_property_map<qiso::Mesh::Vertex_index, double>("v:kmax").first;
   auto kmin = m.add_property_map<qiso::Mesh::Vertex_index, double>("v:kmin").first;
   for(auto v : m.vertices())
   {
-    const Vec3 d = ref.frames[v].dmax;
+    const Vec3 d = ref.frames[v].dmax, e = ref.frames[v].dmin;
     dmax[v] = Kernel::Vector_3(d.x(), d.y(), d.z());
+    dmin[v] = Kernel::Vector_3(e.x(), e.y(), e.z());
     kmax[v] = ref.frames[v].kmax;
     kmin[v] = ref.frames[v].kmin;
   }
@@ -1086,7 +1331,10 @@ TEST(LayoutStage, AutoConesFindTheUmbilicsAndMakeTheLayoutSeamless)
   {
     EXPECT_EQ(c.curvature_over_pi, 1);
     double nearest = std::numeric_limits<double>::infinity();
-    for(const auto& u : ref.umbilics) nearest = std::min(nearest, (ref.points[c.vertex] - u.position).norm());
+    // The cone's vertex may be one inserted at the umbilic, after the input's vertices.
+    const auto& q = m.point(c.vertex);
+    for(const auto& u : ref.umbilics)
+      nearest = std::min(nearest, (Eigen::Vector3d(q.x(), q.y(), q.z()) - u.position).norm());
     EXPECT_LT(nearest, 3 * mean_edge);
   }
   qiso::Json& report = run->p.report;

@@ -1595,6 +1595,17 @@ TEST(QuadExtraction, BundledMeshesThroughQisoWithEstimatedDirections)
     ASSERT_EQ(std::system(command.c_str()), 0) << command;
     Mesh q;
     ASSERT_TRUE(CGAL::IO::read_polygon_mesh((dir / "quads.obj").string(), q));
+    // The cones by their vertices in layout.obj: the input's, then those inserted at umbilics.
+    std::vector<Vec3> layout_points;
+    std::ifstream layout(dir / "layout.obj");
+    for(std::string line; std::getline(layout, line);)
+    {
+      std::istringstream ss(line);
+      std::string tag;
+      Vec3 x;
+      if(ss >> tag && tag == "v" && ss >> x.x() >> x.y() >> x.z()) layout_points.push_back(x);
+    }
+    ASSERT_GE(layout_points.size(), ref.points.size());
     std::vector<Vec3> cone_points;
     std::ifstream cones(dir / "cones.txt");
     for(std::string line; std::getline(cones, line);)
@@ -1602,7 +1613,8 @@ TEST(QuadExtraction, BundledMeshesThroughQisoWithEstimatedDirections)
       std::istringstream ss(line);
       std::size_t vertex;
       if(line.empty() || line[0] == '#' || !(ss >> vertex)) continue;
-      cone_points.push_back(ref.points[vertex]);
+      ASSERT_LT(vertex, layout_points.size());
+      cone_points.push_back(layout_points[vertex]);
     }
     const Pipeline_figures f = check_pipeline_quads(q, m, ref, S, cone_points);
     // The layout's modulus against the estimated directions, from report.json.

@@ -507,7 +507,9 @@ TEST_F(Paraboloid_run, ReportAgreesWithTheSurface)
   EXPECT_LE(r.num("conformal.max_angle_error"), 1e-9);
   EXPECT_GE(r.num("conformal.iterations"), 1);
   EXPECT_LT(r.num("modulus.boundary_max"), 1e-9);
-  EXPECT_EQ(r.num("modulus.edges"), r.num("input.edges"));
+  // Every edge is measured, with the three each vertex inserted at an umbilic adds.
+  EXPECT_EQ(r.num("modulus.edges"), r.num("input.edges") + 3 * r.num("cones.detection.placement.inserted_vertices"));
+  EXPECT_EQ(r.num("cones.detection.placement.inserted_vertices"), 2) << "the two lemons inside triangles or on edges";
   EXPECT_EQ(r.num("modulus.boundary_edges"), r.num("input.boundary_edges"));
   EXPECT_LE(r.num("modulus.mean"), r.num("modulus.max"));
   EXPECT_GT(r.num("modulus.std"), 0);

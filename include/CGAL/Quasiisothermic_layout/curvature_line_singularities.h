@@ -19,6 +19,7 @@
 #include <boost/graph/graph_traits.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <cstddef>
@@ -53,10 +54,15 @@ struct Curvature_line_singularity_parameters
   /// singularities closer than this to each other keeps only its net index.
   double cancellation_radius = 3.0;
   /// Each cone of a lone singularity then moves to the interior vertex nearest to the umbilic
-  /// as located by a least-squares linear fit of the traceless curvature tensor (the input,
-  /// not smoothed) over the vertices this close to it (0: no relocation). A cone away from the
+  /// as located by a least-squares fit of the traceless curvature tensor (the input, not
+  /// smoothed; the zero of a linear fit refined on a quadratic one) over the vertices this
+  /// close to it (0: no relocation). A cone away from the
   /// umbilic leaves an error in the layout that decays only like 1/r around it.
   double localisation_radius = 3.0;
+  /// A cone of curvature \f$-\pi\f$ has the angle \f$3\pi\f$: on a vertex of few triangles
+  /// they open to nearly \f$\pi\f$ each in the layout and fold. Such a cone moves to the
+  /// nearest interior vertex of at least this many triangles.
+  std::size_t min_negative_cone_valence = 5;
   /// Relative residual of the conjugate gradient solve of the smoothing.
   double solver_tolerance = 1e-10;
   /// The largest number of conjugate gradient iterations of the smoothing.
@@ -98,16 +104,33 @@ struct Curvature_line_field_singularities
 
 /// \ingroup PkgQuasiisothermicLayoutRef
 ///
+/// Where the umbilic of a cone was located: the zero of the linear least-squares fit of the
+/// traceless curvature tensor around the cone's vertex (step 3 of
+/// `detect_curvature_line_cones()`), a point in the vertex's tangent plane, in the
+/// coordinates of the vertex point map. `place_cones_at_umbilics()` moves the cone there.
+template <class VertexDescriptor>
+struct Located_umbilic
+{
+  VertexDescriptor cone_vertex; ///< the vertex that carries the cone
+  std::array<double, 3> point;  ///< the located umbilic
+};
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
 /// The cones for a curvature-aligned layout, and how they were found.
 template <class VertexDescriptor>
 struct Curvature_line_cones
 {
   std::vector<Cone<VertexDescriptor>> cones; ///< sorted by vertex index
+  /// The umbilics located for the cones of lone singularities, in the order of `cones`.
+  std::vector<Located_umbilic<VertexDescriptor>> umbilics;
   Curvature_line_field_singularities<VertexDescriptor> field; ///< before cancellation
   int required_curvature_over_pi = 0;   ///< the total asked for by the caller
   int cancelled = 0;        ///< singularities removed in clusters of zero net index
   int moved_inwards = 0;    ///< boundary singularities placed at an interior vertex
   int relocated = 0;        ///< cones moved to the vertex nearest the located umbilic
+  /// \f$-\pi\f$ cones moved off a vertex of fewer than `Curvature_line_singularity_parameters::min_negative_cone_valence` triangles
+  int moved_to_higher_valence = 0;
   /// Cones removed to reconcile the total with the required one (see detect_curvature_line_cones()).
   int removed = 0;
   int added = 0; ///< cones added for the same reason
@@ -279,62 +302,125 @@ to_singularities(const Face_connection<TriangleMesh>& c, const Singularity_analy
   return s;
 }
 
-/// The interior vertex nearest to the zero of the least-squares linear fit
-/// q(x, y) = c0 + c1 x + c2 y of the traceless curvature tensors of the vertices within
-/// `radius` of v, in the tangent plane of v; v itself when the fit has no zero of index
-/// `sign` within the radius or the nearest vertex is `taken`.
-template <class TriangleMesh, class VertexCurvatureMap, class VertexDirectionMap>
-int locate_umbilic_vertex(const Face_connection<TriangleMesh>& c, Edge_path_distances<TriangleMesh>& paths, int v,
-                          int sign, double radius, VertexCurvatureMap kmax, VertexCurvatureMap kmin,
-                          VertexDirectionMap dmax, const std::vector<char>& taken)
+struct Umbilic_location
 {
+  int vertex;              // the interior vertex nearest to the umbilic
+  bool located = false;    // whether the fit had a zero of the index asked for
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+};
+
+/// The zero of the least-squares fit of the traceless curvature tensors of the vertices
+/// within `radius` of v, in the tangent plane of v (linear, refined on a quadratic fit), and
+/// the interior vertex not `taken` nearest to it; v itself, not located, when the linear fit
+/// has no zero of index `sign` within the radius.
+template <class TriangleMesh, class VertexCurvatureMap, class VertexDirectionMap>
+Umbilic_location locate_umbilic(const Face_connection<TriangleMesh>& c, Edge_path_distances<TriangleMesh>& paths, int v,
+                                int sign, double radius, VertexCurvatureMap kmax, VertexCurvatureMap kmin,
+                                VertexDirectionMap dmax, const std::vector<char>& taken)
+{
+  Umbilic_location result{v};
   Eigen::Vector3d n = Eigen::Vector3d::Zero();
   for(int k = c.star_offset[v]; k < c.star_offset[v + 1]; ++k)
     n += c.face_area[c.star_face[k]] * c.face_normal[c.star_face[k]];
-  if(!(n.squaredNorm() > 0)) return v;
+  if(!(n.squaredNorm() > 0)) return result;
   n.normalize();
   const Eigen::Vector3d b1 = n.unitOrthogonal(), b2 = n.cross(b1);
   const std::vector<int> near = paths.run({v}, radius);
-  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d re = Eigen::Vector3d::Zero(), im = Eigen::Vector3d::Zero();
+  // Samples q_w at tangent coordinates (x_w, y_w).
+  std::vector<Eigen::Vector2d> at;
+  std::vector<std::complex<double>> q;
   for(int w : near)
   {
     const Eigen::Vector3d p = c.point[w] - c.point[v];
-    const Eigen::Vector3d basis(1.0, p.dot(b1), p.dot(b2));
     const auto& d = get(dmax, c.vertex_handles[w]);
     const Eigen::Vector3d direction(CGAL::to_double(d.x()), CGAL::to_double(d.y()), CGAL::to_double(d.z()));
     const double half_difference =
       0.5 * std::abs(CGAL::to_double(get(kmax, c.vertex_handles[w])) - CGAL::to_double(get(kmin, c.vertex_handles[w])));
-    const std::complex<double> q =
-      std::polar(half_difference, 2 * std::atan2(direction.dot(b2), direction.dot(b1)));
-    M += basis * basis.transpose();
-    re += q.real() * basis;
-    im += q.imag() * basis;
+    at.push_back(Eigen::Vector2d(p.dot(b1), p.dot(b2)));
+    q.push_back(std::polar(half_difference, 2 * std::atan2(direction.dot(b2), direction.dot(b1))));
   }
-  if(near.size() < 6) return v;
-  const Eigen::FullPivLU<Eigen::Matrix3d> lu(M);
-  if(lu.rank() < 3) return v;
-  const Eigen::Vector3d cr = lu.solve(re), ci = lu.solve(im);
+  // Least-squares fits of the real and imaginary parts over polynomials of the given degree
+  // (monomials 1, x, y, x^2, xy, y^2), lengths scaled by the radius for conditioning.
+  auto fit = [&](int degree, Eigen::VectorXd& cr, Eigen::VectorXd& ci) {
+    const int terms = degree == 1 ? 3 : 6;
+    if(int(at.size()) < 2 * terms) return false;
+    Eigen::MatrixXd A(at.size(), terms);
+    Eigen::VectorXd re(at.size()), im(at.size());
+    for(std::size_t k = 0; k < at.size(); ++k)
+    {
+      const double x = at[k].x() / radius, y = at[k].y() / radius;
+      A(Eigen::Index(k), 0) = 1;
+      A(Eigen::Index(k), 1) = x;
+      A(Eigen::Index(k), 2) = y;
+      if(degree == 2)
+      {
+        A(Eigen::Index(k), 3) = x * x;
+        A(Eigen::Index(k), 4) = x * y;
+        A(Eigen::Index(k), 5) = y * y;
+      }
+      re[Eigen::Index(k)] = q[k].real();
+      im[Eigen::Index(k)] = q[k].imag();
+    }
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
+    if(qr.rank() < terms) return false;
+    cr = qr.solve(re);
+    ci = qr.solve(im);
+    return true;
+  };
+  // The fitted field and its Jacobian at (x, y), in scaled coordinates.
+  auto evaluate = [](const Eigen::VectorXd& cr, const Eigen::VectorXd& ci, const Eigen::Vector2d& z,
+                     Eigen::Vector2d& value, Eigen::Matrix2d& J) {
+    const double x = z.x(), y = z.y();
+    value = Eigen::Vector2d(cr[0] + cr[1] * x + cr[2] * y, ci[0] + ci[1] * x + ci[2] * y);
+    J << cr[1], cr[2], ci[1], ci[2];
+    if(cr.size() == 6)
+    {
+      value += Eigen::Vector2d(cr[3] * x * x + cr[4] * x * y + cr[5] * y * y, ci[3] * x * x + ci[4] * x * y + ci[5] * y * y);
+      J += (Eigen::Matrix2d() << 2 * cr[3] * x + cr[4] * y, cr[4] * x + 2 * cr[5] * y, 2 * ci[3] * x + ci[4] * y,
+            ci[4] * x + 2 * ci[5] * y)
+             .finished();
+    }
+  };
+  // The zero of the linear fit, then refined by Newton's method on the quadratic fit, whose
+  // zero is accurate to higher order; the linear one is kept should Newton not settle.
+  Eigen::VectorXd cr, ci;
+  if(!fit(1, cr, ci)) return result;
+  Eigen::Vector2d value, zero = Eigen::Vector2d::Zero();
   Eigen::Matrix2d J;
-  J << cr[1], cr[2], ci[1], ci[2];
-  const double det = J.determinant();
-  if(!(det * sign > 0)) return v; // no zero of that index
-  const Eigen::Vector2d zero = J.inverse() * Eigen::Vector2d(-cr[0], -ci[0]);
-  if(!(zero.norm() <= radius)) return v;
-  const Eigen::Vector3d umbilic = c.point[v] + zero.x() * b1 + zero.y() * b2;
-  int best = v;
-  double best_distance = (c.point[v] - umbilic).norm();
+  evaluate(cr, ci, zero, value, J);
+  if(!(J.determinant() * sign > 0)) return result; // no zero of that index
+  zero = -J.inverse() * value;
+  Eigen::VectorXd quadratic_re, quadratic_im;
+  if(zero.norm() <= 1 && fit(2, quadratic_re, quadratic_im))
+  {
+    Eigen::Vector2d z = zero;
+    bool settled = false;
+    for(int step = 0; step < 20 && !settled; ++step)
+    {
+      evaluate(quadratic_re, quadratic_im, z, value, J);
+      if(!(J.determinant() * sign > 0)) break;
+      const Eigen::Vector2d dz = -J.inverse() * value;
+      z += dz;
+      settled = dz.norm() < 1e-12;
+    }
+    if(settled && z.norm() <= 1) zero = z;
+  }
+  zero *= radius;
+  if(!(zero.norm() <= radius)) return result;
+  result.located = true;
+  result.point = c.point[v] + zero.x() * b1 + zero.y() * b2;
+  double best_distance = (c.point[v] - result.point).norm();
   for(int w : near)
   {
     if(c.on_boundary[w] || taken[w]) continue;
-    const double d = (c.point[w] - umbilic).norm();
+    const double d = (c.point[w] - result.point).norm();
     if(d < best_distance)
     {
       best_distance = d;
-      best = w;
+      result.vertex = w;
     }
   }
-  return best;
+  return result;
 }
 
 } // namespace internal
@@ -464,9 +550,11 @@ compute_curvature_line_singularities(const TriangleMesh& tm, VertexCurvatureMap 
 ///    at its interior vertices of that sign where the smoothed field is weakest (nearest the
 ///    umbilic); a cluster at the boundary has them at the interior neighbours of its members.
 /// 3. Localisation: the cone of a cluster of net index \f$\pm1\f$ moves to the interior vertex
-///    nearest the zero of a linear least-squares fit of the input traceless curvature tensor
-///    around it (`settings.localisation_radius`): the smoothing that makes the detection
-///    robust also shifts the zeros a little, and a cone off its umbilic costs modulus far away.
+///    nearest the zero of a least-squares fit of the input traceless curvature tensor around
+///    it (`settings.localisation_radius`; the zero is kept in `Curvature_line_cones::umbilics`):
+///    the smoothing that makes the detection robust also shifts the zeros a little, and a
+///    cone off its umbilic costs modulus far away. A \f$-\pi\f$ cone on a vertex of fewer than
+///    `settings.min_negative_cone_valence` triangles moves to the nearest one with enough.
 /// 4. Reconciliation. The cones now add up to the boundary's requirement computed from
 ///    `alpha` with the rule of `compute_boundary_angles()`. Should the caller's total differ
 ///    (other boundary angles), the least significant cones go first, those nearest the
@@ -583,15 +671,38 @@ detect_curvature_line_cones(const TriangleMesh& tm, VertexCurvatureMap kmax, Ver
 
   // Each lone cone to the vertex nearest its umbilic.
   const double localisation = settings.localisation_radius * c.mean_edge_length;
+  std::vector<char> has_umbilic(nv, 0);
+  std::vector<Eigen::Vector3d> umbilic(nv, Eigen::Vector3d::Zero());
   if(localisation > 0)
     for(int v : lone_cones)
     {
-      const int w = internal::locate_umbilic_vertex(c, paths, v, cone_sign[v], localisation, kmax, kmin, dmax, is_cone);
+      const internal::Umbilic_location l =
+        internal::locate_umbilic(c, paths, v, cone_sign[v], localisation, kmax, kmin, dmax, is_cone);
+      const int w = l.vertex;
+      has_umbilic[w] = l.located;
+      umbilic[w] = l.point;
       if(w == v) continue;
       std::swap(is_cone[v], is_cone[w]);
       std::swap(cone_sign[v], cone_sign[w]);
       ++result.relocated;
     }
+
+  // -pi cones off vertices with too few triangles for the angle 3 pi.
+  auto valence = [&](int v) { return std::size_t(c.star_offset[v + 1] - c.star_offset[v]); };
+  for(std::size_t v = 0; v < nv; ++v)
+  {
+    if(cone_sign[v] >= 0 || valence(int(v)) >= settings.min_negative_cone_valence) continue;
+    for(int w : paths.run({int(v)}, 4 * c.mean_edge_length)) // nearest first
+      if(!c.on_boundary[w] && !is_cone[w] && valence(w) >= settings.min_negative_cone_valence)
+      {
+        std::swap(is_cone[v], is_cone[w]);
+        std::swap(cone_sign[v], cone_sign[w]);
+        std::swap(has_umbilic[v], has_umbilic[w]);
+        std::swap(umbilic[v], umbilic[w]);
+        ++result.moved_to_higher_valence;
+        break;
+      }
+  }
 
   // Reconciliation with the caller's total.
   int total = 0;
@@ -651,7 +762,11 @@ detect_curvature_line_cones(const TriangleMesh& tm, VertexCurvatureMap kmax, Ver
     }
   }
   for(std::size_t v = 0; v < nv; ++v)
-    if(cone_sign[v] != 0) result.cones.push_back({c.vertex_handles[v], cone_sign[v]});
+    if(cone_sign[v] != 0)
+    {
+      result.cones.push_back({c.vertex_handles[v], cone_sign[v]});
+      if(has_umbilic[v]) result.umbilics.push_back({c.vertex_handles[v], {umbilic[v].x(), umbilic[v].y(), umbilic[v].z()}});
+    }
   return result;
 }
 

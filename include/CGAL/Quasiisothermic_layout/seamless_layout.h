@@ -6,14 +6,13 @@
 
 #include <CGAL/Quasiisothermic_layout/Cone.h>
 #include <CGAL/Quasiisothermic_layout/internal/line_angles.h>
+#include <CGAL/Quasiisothermic_layout/internal/seamless_system.h>
 
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/boost/graph/named_params_helper.h>
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
-#include <Eigen/SparseCholesky>
-#include <Eigen/SparseLU>
 
 #include <boost/graph/graph_traits.hpp>
 #include <boost/property_map/property_map.hpp>
@@ -71,7 +70,9 @@ struct Seamless_layout_report
   double max_cone_offset = 0;   ///< largest distance of a cone from its half-integer point after the correction
   /// Largest change of direction of a boundary edge (radians): they are kept fixed.
   double max_boundary_direction_change = 0;
-  bool boundary_directions_exact = true; ///< false: kept by a penalty, see `max_boundary_direction_change`
+  /// false: the boundary rows, nearly dependent, were met only up to the penalty of the
+  /// solver, see `max_boundary_direction_change`
+  bool boundary_directions_exact = true;
   double max_displacement = 0;  ///< largest move of a corner
   /// Conformal distortion added, the modulus of the Beltrami coefficient
   /// \f$|\mu| = (\sigma_1-\sigma_2)/(\sigma_1+\sigma_2)\f$ of the correction per triangle:
@@ -170,6 +171,15 @@ inline Eigen::Vector2d rotate_quarter_turns(int k, const Eigen::Vector2d& p)
   }
 }
 
+/// The matrix of the rotation by k pi/2.
+inline Eigen::Matrix2d quarter_turn_matrix(int k)
+{
+  Eigen::Matrix2d R;
+  R.col(0) = rotate_quarter_turns(k, Eigen::Vector2d(1, 0));
+  R.col(1) = rotate_quarter_turns(k, Eigen::Vector2d(0, 1));
+  return R;
+}
+
 /// The nearest point c with 2c an integer vector whose coordinates sum to `parity` mod 2.
 inline Eigen::Vector2d nearest_half_integer_point(const Eigen::Vector2d& p, int parity)
 {
@@ -206,17 +216,24 @@ struct Seam_crossing
 /// (\f$2c\f$ of even sum), a hexagon or a valence-6 vertex.
 ///
 /// Method. The unknowns are the coordinates of the wedges of the cut mesh (the fans of
-/// corners between cut edges) and one translation per chain of the cut graph. Linear
-/// constraints: the transitions, with the rotations of the input rounded to multiples of
-/// \f$\pi/2\f$, and every boundary edge kept at the direction it has in the input (for a
-/// `Quasiisothermic_parameterization`, its \f$\alpha\f$). The energy is the distortion of the
-/// correction relative to the input triangles (`Seamless_layout_parameters`), a sparse
-/// quadratic form. Its KKT system is factorised once (a sparse \f$LDL^T\f$ of its
-/// quasi-definite regularisation, every solution refined against the exact system; a sparse
-/// LU should that not be accurate). Fixing a set of unknowns to integer values then costs a
-/// small dense Schur complement, and a free translation of the whole layout is solved with
-/// it: the cones go to the combination of admissible points (the four nearest to each) of
-/// least added energy, or greedily when there are too many combinations; then the
+/// corners between cut edges) and one translation per chain of the cut graph; the energy is
+/// the distortion of the correction relative to the input triangles
+/// (`Seamless_layout_parameters`), a sparse quadratic form. The transitions, with the
+/// rotations of the input rounded to multiples of \f$\pi/2\f$, are substituted: around every
+/// vertex each wedge is the image of the vertex's first wedge under the transitions crossed,
+/// so the remaining unknowns are one point per vertex and the translations (one point stays
+/// fixed: the gauge). What stays linear is few rows: the crossings that close up around
+/// cones and branchings of the cut graph, and every boundary edge kept at the direction it
+/// has in the input (for a `Quasiisothermic_parameterization`, its \f$\alpha\f$). These are
+/// solved by the method of multipliers on one sparse Cholesky factorisation of
+/// \f$H + \rho C^T C\f$ (CHOLMOD's supernodal one, ordered by nested dissection, when
+/// available), each step refining against the exact system, to round-off in both the
+/// stationarity and the rows; dependent rows (a straight boundary between two cut ends) need
+/// no special case. Fixing a set of unknowns to integer values then costs a small dense
+/// Schur complement from the responses of the system to them, the cones' computed in the
+/// same block solve as the minimiser, and a free translation of the whole layout is solved
+/// with it: the cones go to the combination of admissible points (the four nearest to each)
+/// of least added energy, or greedily when there are too many combinations; then the
 /// translations the cones do not determine are rounded the same way. The transitions hold
 /// exactly by construction: the seam defect is round-off.
 ///
@@ -428,6 +445,263 @@ make_seamless(const TriangleMesh& tm, HalfedgeUVMap uv, EdgeSeamMap seam,
     return report; // already seamless: nothing to move
   }
 
+  // Reduced unknowns, in blocks of two coordinates: the transitions and the gauge are
+  // substituted. Around every vertex a walk over its crossings expresses each wedge by the
+  // first wedge of the vertex and the translations of the crossings walked (the very first
+  // wedge stays where it is: the gauge). A translation first met where the crossings around a
+  // vertex close up (at a cone or a branching of the cut graph) is defined by that crossing;
+  // a crossing that closes up with its translation known already stays a linear row.
+  std::vector<internal::Affine_point> wedge_point(nw);
+  std::vector<internal::Affine_point> translation_point(static_cast<std::size_t>(chains));
+  int blocks = 0;
+  std::vector<std::vector<std::pair<int, double>>> rows; // constraints C z = row_value
+  std::vector<double> row_value;
+  // The row `coefficient^T p = 0` of an affine point p; false when it has no unknowns left
+  // and does not hold.
+  auto add_row = [&](const internal::Affine_point& p, const Vec& coefficient) {
+    std::vector<std::pair<int, double>> row;
+    for(const auto& [block, matrix] : p.terms)
+    {
+      const Eigen::RowVector2d c = coefficient.transpose() * matrix;
+      for(int i = 0; i < 2; ++i)
+        if(c[i] != 0) row.emplace_back(2 * block + i, c[i]);
+    }
+    const double value = -coefficient.dot(p.constant);
+    if(row.empty()) return std::abs(value) <= 1e-9 * std::max(1.0, extent);
+    rows.push_back(std::move(row));
+    row_value.push_back(value);
+    return true;
+  };
+  {
+    std::vector<char> known(nw, 0), translation_known(static_cast<std::size_t>(chains), 0);
+    auto translation = [&](int chain) -> const internal::Affine_point& {
+      if(!translation_known[chain])
+      {
+        translation_point[chain] = internal::Affine_point::variable(blocks++);
+        translation_known[chain] = 1;
+      }
+      return translation_point[chain];
+    };
+    // The crossings by vertex: the wedges of a vertex are consecutive.
+    std::vector<int> order(crossings.size());
+    for(std::size_t i = 0; i < order.size(); ++i) order[i] = int(i);
+    std::sort(order.begin(), order.end(), [&](int i, int j) { return crossings[i].first < crossings[j].first; });
+    std::size_t next_crossing = 0;
+    std::vector<int> pending;
+    for(std::size_t begin = 0, end = 0; begin < nw; begin = end)
+    {
+      while(end < nw && cut.wedge_vertex[end] == cut.wedge_vertex[begin]) ++end;
+      pending.clear();
+      while(next_crossing < order.size() && std::size_t(crossings[order[next_crossing]].first) < end)
+        pending.push_back(order[next_crossing++]);
+      wedge_point[begin] = begin == 0 ? internal::Affine_point::fixed(old[0]) : internal::Affine_point::variable(blocks++);
+      known[begin] = 1;
+      while(!pending.empty())
+      {
+        bool progress = false;
+        for(std::size_t i = 0; i < pending.size();)
+        {
+          const internal::Seam_crossing& s = crossings[pending[i]];
+          const Eigen::Matrix2d R = internal::quarter_turn_matrix(chain_turns[s.chain]);
+          if(known[s.first] && known[s.second])
+          {
+            // second - R first - t = 0 closes up.
+            internal::Affine_point closing = wedge_point[s.second];
+            closing.add(-R, wedge_point[s.first]);
+            if(!translation_known[s.chain])
+            {
+              translation_point[s.chain] = closing;
+              translation_known[s.chain] = 1;
+            }
+            else
+            {
+              closing.add(-Eigen::Matrix2d::Identity(), translation_point[s.chain]);
+              if(!add_row(closing, Vec(1, 0)) || !add_row(closing, Vec(0, 1)))
+                throw std::runtime_error("the seamless correction cannot be solved: its constraints are inconsistent");
+            }
+          }
+          else if(known[s.first])
+          {
+            internal::Affine_point p = translation(s.chain);
+            wedge_point[s.second] = p.add(R, wedge_point[s.first]);
+            known[s.second] = 1;
+          }
+          else if(known[s.second])
+          {
+            internal::Affine_point p;
+            p.add(R.transpose(), wedge_point[s.second]).add(-R.transpose(), translation(s.chain));
+            wedge_point[s.first] = p;
+            known[s.first] = 1;
+          }
+          else
+          {
+            ++i;
+            continue;
+          }
+          pending[i] = pending.back();
+          pending.pop_back();
+          progress = true;
+        }
+        if(!progress)
+        {
+          // A wedge that the crossings do not link to the first one: unknowns of its own.
+          wedge_point[crossings[pending.front()].first] = internal::Affine_point::variable(blocks++);
+          known[crossings[pending.front()].first] = 1;
+        }
+      }
+      for(std::size_t w = begin; w < end; ++w)
+        if(!known[w])
+        {
+          wedge_point[w] = internal::Affine_point::variable(blocks++);
+          known[w] = 1;
+        }
+    }
+  }
+
+  // Boundary edges keep their directions: cross(to - from, direction) = 0.
+  struct Boundary_edge
+  {
+    int from, to;
+    Vec direction;
+  };
+  std::vector<Boundary_edge> boundary_edges;
+  for(auto h : halfedges(tm))
+  {
+    if(is_border(h, tm) || !is_border(opposite(h, tm), tm)) continue;
+    Boundary_edge b{wedge_of(prev(h, tm)), wedge_of(h), Vec::Zero()};
+    b.direction = (old[b.to] - old[b.from]).normalized();
+    boundary_edges.push_back(b);
+    internal::Affine_point difference = wedge_point[b.to];
+    difference.add(-Eigen::Matrix2d::Identity(), wedge_point[b.from]);
+    if(!add_row(difference, Vec(b.direction.y(), -b.direction.x())))
+      throw std::runtime_error("the seamless correction cannot be solved: its constraints are inconsistent");
+  }
+
+  // The blocks of a set of wedges, and the affine map from them to the wedge coordinates.
+  std::vector<int> local_blocks;
+  Eigen::MatrixXd local_map, local_matrix;
+  Eigen::VectorXd local_constant, local_force;
+  auto gather = [&](const int* wedges, int count) {
+    local_blocks.clear();
+    for(int k = 0; k < count; ++k)
+      for(const auto& term : wedge_point[std::size_t(wedges[k])].terms)
+        if(std::find(local_blocks.begin(), local_blocks.end(), term.first) == local_blocks.end())
+          local_blocks.push_back(term.first);
+  };
+  internal::Constrained_quadratic_solver system(
+    blocks,
+    [&](auto couple) {
+      for(const Face_data& d : face_data)
+      {
+        gather(d.wedge.data(), 3);
+        for(std::size_t i = 0; i < local_blocks.size(); ++i)
+          for(std::size_t j = 0; j <= i; ++j) couple(local_blocks[i], local_blocks[j]);
+      }
+    },
+    rows);
+  rows = std::vector<std::vector<std::pair<int, double>>>(); // release
+  const Eigen::Index unknowns = system.size();
+  // Adds the energy 1/2 x^T H x - r^T x of the coordinates x of `count` wedges.
+  Eigen::VectorXd force(unknowns);
+  auto add_energy = [&](const int* wedges, int count, const Eigen::MatrixXd& H, const Eigen::VectorXd& r) {
+    // Most wedges are unknowns of their own: then the energy goes in as it is.
+    int direct[3];
+    bool plain = true;
+    for(int k = 0; k < count && plain; ++k)
+    {
+      const internal::Affine_point& p = wedge_point[std::size_t(wedges[k])];
+      plain = p.terms.size() == 1 && p.constant.isZero(0) && p.terms.front().second.isIdentity(0);
+      direct[k] = plain ? p.terms.front().first : -1;
+      for(int l = 0; l < k && plain; ++l) plain = direct[l] != direct[k];
+    }
+    if(plain)
+    {
+      for(int i = 0; i < 2 * count; ++i)
+      {
+        const int gi = 2 * direct[i / 2] + i % 2;
+        force[gi] += r[i];
+        for(int j = 0; j < 2 * count; ++j)
+        {
+          const int gj = 2 * direct[j / 2] + j % 2;
+          if(gi >= gj) system.add(gi, gj, H(i, j));
+        }
+      }
+      return;
+    }
+    gather(wedges, count);
+    const Eigen::Index m = 2 * Eigen::Index(local_blocks.size());
+    local_map.setZero(2 * count, m);
+    local_constant.resize(2 * count);
+    for(int k = 0; k < count; ++k)
+    {
+      const internal::Affine_point& p = wedge_point[std::size_t(wedges[k])];
+      local_constant.segment<2>(2 * k) = p.constant;
+      for(const auto& [block, matrix] : p.terms)
+      {
+        const Eigen::Index b = Eigen::Index(std::find(local_blocks.begin(), local_blocks.end(), block) - local_blocks.begin());
+        local_map.block<2, 2>(2 * k, 2 * b) = matrix;
+      }
+    }
+    local_matrix.noalias() = local_map.transpose() * H * local_map;
+    local_force.noalias() = local_map.transpose() * (r - H * local_constant);
+    for(Eigen::Index i = 0; i < m; ++i)
+    {
+      const int gi = 2 * local_blocks[std::size_t(i / 2)] + int(i % 2);
+      force[gi] += local_force[i];
+      for(Eigen::Index j = 0; j < m; ++j)
+      {
+        const int gj = 2 * local_blocks[std::size_t(j / 2)] + int(j % 2);
+        if(gi >= gj) system.add(gi, gj, local_matrix(i, j));
+      }
+    }
+  };
+
+  // The integer targets, each a pair of linear functions of the unknowns: a cone's wedge on
+  // a half-integer point, a translation on an integer vector. A translation of the whole
+  // layout by g costs nothing and moves a cone by g and a translation of rotation R by
+  // (I - R) g: it is solved for with the fixed values.
+  struct Target
+  {
+    int component;  // the first of two consecutive target components
+    int wedge;      // of a cone; -1 for a translation
+    int parity;     // cone: the parity of 2c; -1: a translation
+    Eigen::Matrix2d gamma;
+  };
+  std::vector<Target> cone_targets, translation_targets;
+  std::vector<const internal::Affine_point*> component_point; // per pair of components
+  {
+    std::vector<int> first_wedge(num_vertices(tm), -1);
+    for(std::size_t w = nw; w-- > 0;) first_wedge[cut.wedge_vertex[w]] = int(w);
+    for(const auto& [v, k] : cone_curvature)
+    {
+      if(on_border[v]) throw std::invalid_argument("cone at vertex " + std::to_string(v) + " is on the boundary");
+      if(cut_edges_at[v].empty())
+        throw std::invalid_argument("cone at vertex " + std::to_string(v) + " is not on the cut graph");
+      if(k % 2 == 0) continue; // a multiple of 2 pi: the transitions around it are translations
+      // +pi: an edge midpoint; -pi: a cell centre or a grid vertex.
+      cone_targets.push_back({int(2 * component_point.size()), first_wedge[v], k > 0 ? 1 : 0, Eigen::Matrix2d::Identity()});
+      component_point.push_back(&wedge_point[std::size_t(first_wedge[v])]);
+    }
+    for(int c = 0; c < chains; ++c)
+    {
+      translation_targets.push_back({int(2 * component_point.size()), -1, -1,
+                                     Eigen::Matrix2d::Identity() - internal::quarter_turn_matrix(chain_turns[c])});
+      component_point.push_back(&translation_point[std::size_t(c)]);
+    }
+  }
+  const Eigen::Index components = 2 * Eigen::Index(component_point.size());
+  auto component_value = [&](Eigen::Index i, const Eigen::VectorXd& z) {
+    return component_point[std::size_t(i / 2)]->value(z)[i % 2];
+  };
+  auto component_linear = [&](Eigen::Index i, const Eigen::VectorXd& z) {
+    return component_point[std::size_t(i / 2)]->linear(z)[i % 2];
+  };
+  auto component_force = [&](Eigen::Index i, Eigen::Ref<Eigen::VectorXd> f) {
+    f.setZero();
+    for(const auto& [block, matrix] : component_point[std::size_t(i / 2)]->terms)
+      f.segment<2>(2 * Eigen::Index(block)) = matrix.row(i % 2).transpose();
+  };
+
   // Energy: per face, area * (|anti|^2 + w_r rot^2 + w_s (scale - 1)^2), with the Jacobian
   // J = sum_k w_k grad_k^T; anti = ((a-d)/2, (b+c)/2), rot = (c-b)/2, scale = (a+d)/2.
   // The correction minimises a quadratic distortion, which does not prevent folds: where it
@@ -439,15 +713,13 @@ make_seamless(const TriangleMesh& tm, HalfedgeUVMap uv, EdgeSeamMap seam,
   std::vector<Vec> corrected;
   for(std::size_t round = 0;; ++round)
   {
-    report.cones = 0;
+    report.cones = cone_targets.size();
     report.rounded_translations = 0;
-    report.boundary_directions_exact = true;
-    const std::size_t nt = std::size_t(chains);
-    const std::size_t n = 2 * nw + 2 * nt;
-    std::vector<Eigen::Triplet<double>> triplets;
-    triplets.reserve(36 * face_data.size() + 2 * nw);
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(Eigen::Index(n));
-    double total_area = 0;
+    system.clear();
+    force.setZero();
+    Eigen::MatrixXd H(6, 6);
+    Eigen::VectorXd r(6);
+    double diagonal_scale = 0;
     {
       const double weights[4] = {1.0, 1.0, parameters.rotation_weight, parameters.scale_weight};
       const double targets[4] = {0, 0, 0, 1};
@@ -455,8 +727,7 @@ make_seamless(const TriangleMesh& tm, HalfedgeUVMap uv, EdgeSeamMap seam,
       {
         const Face_data& d = face_data[f];
         const double A = std::abs(d.area) * face_weight[f];
-        total_area += A;
-        // Coefficients of the four forms on the six unknowns (u0, v0, u1, v1, u2, v2).
+        // Coefficients of the four forms on the six coordinates (u0, v0, u1, v1, u2, v2).
         double L[4][6];
         for(int k = 0; k < 3; ++k)
         {
@@ -467,254 +738,78 @@ make_seamless(const TriangleMesh& tm, HalfedgeUVMap uv, EdgeSeamMap seam,
           L[2][2 * k] = -0.5 * gy; L[2][2 * k + 1] = 0.5 * gx;  // (c - b)/2
           L[3][2 * k] = 0.5 * gx;  L[3][2 * k + 1] = 0.5 * gy;  // (a + d)/2
         }
-        double local[6][6] = {};
+        H.setZero();
+        r.setZero();
         for(int q = 0; q < 4; ++q)
           for(int i = 0; i < 6; ++i)
           {
-            rhs[2 * d.wedge[i / 2] + i % 2] += 2 * A * weights[q] * targets[q] * L[q][i];
-            for(int j = 0; j < 6; ++j) local[i][j] += 2 * A * weights[q] * L[q][i] * L[q][j];
+            r[i] += 2 * A * weights[q] * targets[q] * L[q][i];
+            for(int j = 0; j < 6; ++j) H(i, j) += 2 * A * weights[q] * L[q][i] * L[q][j];
           }
-        for(int i = 0; i < 6; ++i)
-          for(int j = 0; j < 6; ++j) triplets.emplace_back(2 * d.wedge[i / 2] + i % 2, 2 * d.wedge[j / 2] + j % 2, local[i][j]);
+        diagonal_scale = std::max(diagonal_scale, H.diagonal().cwiseAbs().maxCoeff());
+        add_energy(d.wedge.data(), 3, H, r);
       }
     }
-    // The energy does not see translations; a gauge row below fixes them, and a tiny pull
-    // towards the input keeps the system regular should the cut disconnect the mesh.
-    double diagonal_scale = 0;
-    for(const auto& t : triplets)
-      if(t.row() == t.col()) diagonal_scale = std::max(diagonal_scale, std::abs(t.value()));
+    // The energy does not see translations; the gauge fixes them, and a tiny pull towards
+    // the input keeps the system regular should the cut disconnect the mesh.
     if(!(diagonal_scale > 0)) diagonal_scale = 1;
+    const Eigen::MatrixXd pull = 1e-12 * diagonal_scale * Eigen::MatrixXd::Identity(2, 2);
     for(std::size_t w = 0; w < nw; ++w)
-      for(int i = 0; i < 2; ++i)
-      {
-        triplets.emplace_back(int(2 * w + i), int(2 * w + i), 1e-12 * diagonal_scale);
-        rhs[Eigen::Index(2 * w + i)] += 1e-12 * diagonal_scale * old[w][i];
-      }
-
-    // Constraints: transitions, boundary directions.
-    struct Row
     {
-      std::vector<std::pair<int, double>> terms;
-    };
-    std::vector<Row> rows;
-    std::vector<double> row_value; // right sides: zero but for the gauge
-    for(int i = 0; i < 2; ++i)
-    {
-      // Gauge: one wedge stays (a sparse row); the rounding below translates freely.
-      Row row;
-      row.terms.push_back({i, 1.0});
-      rows.push_back(row);
-      row_value.push_back(old[0][i]);
-    }
-    for(const internal::Seam_crossing& s : crossings)
-    {
-      // second - R first - t = 0, per coordinate. R = rotation by k quarter turns.
-      const int k = chain_turns[s.chain];
-      const int t = int(2 * nw) + 2 * s.chain;
-      // R first: (x, y) -> k=1: (-y, x); k=2: (-x, -y); k=3: (y, -x)
-      const int fx = 2 * s.first, fy = 2 * s.first + 1;
-      std::array<std::pair<int, double>, 2> r0, r1; // row 0: x-component of R first; row 1: y
-      switch(k)
-      {
-      case 1: r0 = {{{fy, -1.0}, {fx, 0.0}}}; r1 = {{{fx, 1.0}, {fy, 0.0}}}; break;
-      case 2: r0 = {{{fx, -1.0}, {fy, 0.0}}}; r1 = {{{fy, -1.0}, {fx, 0.0}}}; break;
-      case 3: r0 = {{{fy, 1.0}, {fx, 0.0}}}; r1 = {{{fx, -1.0}, {fy, 0.0}}}; break;
-      default: r0 = {{{fx, 1.0}, {fy, 0.0}}}; r1 = {{{fy, 1.0}, {fx, 0.0}}}; break;
-      }
-      for(int i = 0; i < 2; ++i)
-      {
-        Row row;
-        row.terms.push_back({2 * s.second + i, 1.0});
-        for(const auto& term : (i == 0 ? r0 : r1))
-          if(term.second != 0) row.terms.push_back({term.first, -term.second});
-        row.terms.push_back({t + i, -1.0});
-        rows.push_back(row);
-        row_value.push_back(0);
-      }
-    }
-    struct Boundary_edge
-    {
-      int from, to;
-      Vec direction;
-    };
-    std::vector<Boundary_edge> boundary_edges;
-    for(auto h : halfedges(tm))
-    {
-      if(is_border(h, tm) || !is_border(opposite(h, tm), tm)) continue;
-      Boundary_edge b{wedge_of(prev(h, tm)), wedge_of(h), Vec::Zero()};
-      b.direction = (old[b.to] - old[b.from]).normalized();
-      boundary_edges.push_back(b);
-    }
-    const std::size_t transition_rows = rows.size();
-    for(const Boundary_edge& b : boundary_edges)
-    {
-      // cross(to - from, direction) = 0
-      Row row;
-      row.terms = {{2 * b.to, b.direction.y()},
-                   {2 * b.to + 1, -b.direction.x()},
-                   {2 * b.from, -b.direction.y()},
-                   {2 * b.from + 1, b.direction.x()}};
-      rows.push_back(row);
-      row_value.push_back(0);
+      const int wedge = int(w);
+      add_energy(&wedge, 1, pull, pull * old[w]);
     }
 
-    // The KKT system [H C^T; C 0]. It is factorised as the quasi-definite matrix
-    // [H + e I, C^T; C, -d I] by a sparse LDL^T, with tiny e and d, and every solution is
-    // refined against the exact system. Should that not converge, a sparse LU of the exact
-    // system; should that fail too (dependent rows: a boundary straight between two cut
-    // ends), the boundary rows become a stiff penalty.
-    Eigen::SparseMatrix<double> K, K_regular;
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
-    Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-    bool use_lu = false;
-    Eigen::SparseMatrix<double> H(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-    H.setFromTriplets(triplets.begin(), triplets.end());
-    triplets = std::vector<Eigen::Triplet<double>>(); // release
-    auto assemble = [&](std::size_t exact_rows, double penalty) {
-      std::vector<Eigen::Triplet<double>> all;
-      all.reserve(std::size_t(H.nonZeros()) + 4 * rows.size() * 4 + n);
-      for(Eigen::Index k = 0; k < H.outerSize(); ++k)
-        for(Eigen::SparseMatrix<double>::InnerIterator it(H, k); it; ++it)
-          all.emplace_back(int(it.row()), int(it.col()), it.value());
-      const int m = int(n);
-      for(std::size_t r = 0; r < rows.size(); ++r)
-      {
-        if(r < exact_rows)
-          for(const auto& [column, value] : rows[r].terms)
-          {
-            all.emplace_back(m + int(r), column, value);
-            all.emplace_back(column, m + int(r), value);
-          }
-        else
-          for(const auto& [ci, vi] : rows[r].terms)
-            for(const auto& [cj, vj] : rows[r].terms) all.emplace_back(ci, cj, penalty * vi * vj);
-      }
-      const int size = m + int(exact_rows);
-      K.resize(size, size);
-      K.setFromTriplets(all.begin(), all.end());
-      K.makeCompressed();
-      Eigen::SparseMatrix<double> D(size, size);
-      std::vector<Eigen::Triplet<double>> diagonal;
-      for(int i = int(2 * nw); i < size; ++i)
-        diagonal.emplace_back(i, i, i < m ? 1e-8 * diagonal_scale : -1e-8 / diagonal_scale);
-      D.setFromTriplets(diagonal.begin(), diagonal.end());
-      K_regular = K + D;
-    };
-    // Solutions for several right sides at once, refined against the exact system.
-    auto refined = [&](const auto& factor, const Eigen::MatrixXd& right, double& residual) {
-      Eigen::MatrixXd x = factor.solve(right);
-      auto relative_residual = [&](const Eigen::MatrixXd& y) {
-        double worst = 0;
-        const Eigen::MatrixXd r = right - K * y;
-        for(Eigen::Index j = 0; j < right.cols(); ++j)
-          worst = std::max(worst, r.col(j).lpNorm<Eigen::Infinity>() /
-                                    std::max(1e-300, right.col(j).lpNorm<Eigen::Infinity>()));
-        return worst;
-      };
-      residual = relative_residual(x);
-      for(int step = 0; step < 20 && residual > 1e-13; ++step)
-      {
-        x += factor.solve(Eigen::MatrixXd(right - K * x));
-        const double next = relative_residual(x);
-        if(!(next < 0.5 * residual))
-        {
-          residual = std::min(residual, next);
-          break;
-        }
-        residual = next;
-      }
-      return x;
-    };
-    auto solve_block = [&](const Eigen::MatrixXd& right) -> Eigen::MatrixXd {
-      double residual = 0;
-      if(!use_lu)
-      {
-        Eigen::MatrixXd x = refined(ldlt, right, residual);
-        if(residual < 1e-10) return x;
-        use_lu = true; // the LDL^T is not accurate enough for this system
-        lu.compute(K);
-        if(lu.info() != Eigen::Success) throw std::runtime_error("the seamless correction cannot be solved");
-      }
-      return refined(lu, right, residual);
-    };
-    auto solve = [&](const Eigen::VectorXd& right) -> Eigen::VectorXd { return solve_block(right).col(0); };
-    auto factorise = [&](std::size_t exact_rows, double penalty) {
-      assemble(exact_rows, penalty);
-      use_lu = false;
-      ldlt.compute(K_regular);
-      if(ldlt.info() == Eigen::Success) return true;
-      use_lu = true;
-      lu.compute(K);
-      return lu.info() == Eigen::Success;
-    };
-    std::size_t exact_rows = rows.size();
-    if(!factorise(exact_rows, 0))
-    {
-      report.boundary_directions_exact = false;
-      exact_rows = transition_rows;
-      if(!factorise(exact_rows, 1e6 * total_area / double(std::max<std::size_t>(1, boundary_edges.size()))))
-        throw std::runtime_error("the seamless correction cannot be solved: its constraints are inconsistent");
-    }
-    const Eigen::Index size = K.rows();
-    Eigen::VectorXd b = Eigen::VectorXd::Zero(size);
-    b.head(Eigen::Index(n)) = rhs;
-    for(std::size_t r = 0; r < exact_rows; ++r) b[Eigen::Index(n + r)] = row_value[r];
-    const Eigen::VectorXd base = solve(b);
+    // The minimiser and the responses to the cone coordinates, in one block.
+    if(!system.factorize(1e4)) throw std::runtime_error("the seamless correction cannot be solved");
+    const Eigen::Index cone_columns = 2 * Eigen::Index(cone_targets.size());
+    Eigen::MatrixXd right = Eigen::MatrixXd::Zero(unknowns, 1 + cone_columns);
+    Eigen::MatrixXd values = Eigen::MatrixXd::Zero(system.number_of_constraints(), 1 + cone_columns);
+    right.col(0) = force;
+    values.col(0) = Eigen::Map<const Eigen::VectorXd>(row_value.data(), Eigen::Index(row_value.size()));
+    for(Eigen::Index i = 0; i < cone_columns; ++i) component_force(cone_targets[std::size_t(i / 2)].component + i % 2, right.col(1 + i));
+    double residual = 0;
+    Eigen::MatrixXd solution = system.solve(right, values, residual);
+    right = Eigen::MatrixXd();
+    values = Eigen::MatrixXd();
+    // Not down to round-off: the boundary rows are nearly dependent, and kept by the penalty.
+    report.boundary_directions_exact = residual <= 1e-10;
+    const Eigen::VectorXd base = solution.col(0);
+    Eigen::VectorXd base_value(components);
+    for(Eigen::Index i = 0; i < components; ++i) base_value[i] = component_value(i, base);
 
-    // Integer targets, each a pair of unknowns: a cone's wedge on a half-integer point, a
-    // translation on an integer vector. A translation of the whole layout by g costs nothing
-    // and moves a cone by g and a translation of rotation R by (I - R) g: it is solved for with
-    // the fixed values. With the fixed unknowns G x = tau - Gamma g, the solution is
-    // x0 - Y S^{-1} h with Y = K^{-1} G^T, S = G Y, h = G x0 - tau + Gamma g, and the energy
-    // grows by h^T S^{-1} h / 2, which g minimises.
-    struct Target
+    // Fixing target components G z = tau - Gamma g: the solution is z0 - Y S^{-1} h with
+    // Y = K^{-1} G^T, S = G Y, h = G z0 - tau + Gamma g (K the constrained system), and the
+    // energy grows by h^T S^{-1} h / 2, which g minimises.
+    struct Response
     {
-      int column;     // the first of two consecutive unknowns
-      int parity;     // cone: the parity of 2c; -1: a translation
-      Eigen::Matrix2d gamma;
+      Eigen::VectorXd y;  // K^{-1} applied to the target component
+      Eigen::VectorXd at; // its values at all target components
     };
-    std::vector<Target> cone_targets, translation_targets;
-    for(const auto& [v, k] : cone_curvature)
-    {
-      if(on_border[v]) throw std::invalid_argument("cone at vertex " + std::to_string(v) + " is on the boundary");
-      if(cut_edges_at[v].empty())
-        throw std::invalid_argument("cone at vertex " + std::to_string(v) + " is not on the cut graph");
-      if(k % 2 == 0) continue; // a multiple of 2 pi: the transitions around it are translations
-      int wedge = -1;
-      for(std::size_t w = 0; w < nw && wedge < 0; ++w)
-        if(cut.wedge_vertex[w] == v) wedge = int(w);
-      // +pi: an edge midpoint; -pi: a cell centre or a grid vertex.
-      cone_targets.push_back({2 * wedge, k > 0 ? 1 : 0, Eigen::Matrix2d::Identity()});
-      ++report.cones;
-    }
-    for(int c = 0; c < chains; ++c)
-    {
-      Eigen::Matrix2d R;
-      R.col(0) = internal::rotate_quarter_turns(chain_turns[c], Vec(1, 0));
-      R.col(1) = internal::rotate_quarter_turns(chain_turns[c], Vec(0, 1));
-      translation_targets.push_back({int(2 * nw) + 2 * c, -1, Eigen::Matrix2d::Identity() - R});
-    }
-
-    std::map<int, Eigen::VectorXd> response; // K^{-1} e_column
-    auto response_of = [&](int column) -> const Eigen::VectorXd& {
-      auto it = response.find(column);
+    std::map<Eigen::Index, Response> response;
+    auto store = [&](Eigen::Index component, Eigen::VectorXd y) {
+      Response x;
+      x.at.resize(components);
+      for(Eigen::Index i = 0; i < components; ++i) x.at[i] = component_linear(i, y);
+      x.y = std::move(y);
+      response.emplace(component, std::move(x));
+    };
+    for(Eigen::Index i = 0; i < cone_columns; ++i)
+      store(cone_targets[std::size_t(i / 2)].component + i % 2, solution.col(1 + i));
+    solution = Eigen::MatrixXd();
+    auto response_of = [&](Eigen::Index component) -> const Response& {
+      auto it = response.find(component);
       if(it == response.end())
       {
-        Eigen::VectorXd e = Eigen::VectorXd::Zero(size);
-        e[column] = 1;
-        it = response.emplace(column, solve(e)).first;
+        Eigen::MatrixXd f(unknowns, 1);
+        component_force(component, f.col(0));
+        double response_residual = 0;
+        const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(system.number_of_constraints(), 1);
+        store(component, system.solve(f, zero, response_residual).col(0));
+        it = response.find(component);
       }
       return it->second;
     };
-    if(!cone_targets.empty())
-    {
-      // The responses to the cone coordinates, in one block.
-      Eigen::MatrixXd unit = Eigen::MatrixXd::Zero(size, Eigen::Index(2 * cone_targets.size()));
-      for(std::size_t i = 0; i < 2 * cone_targets.size(); ++i) unit(cone_targets[i / 2].column + int(i % 2), Eigen::Index(i)) = 1;
-      const Eigen::MatrixXd y = solve_block(unit);
-      for(std::size_t i = 0; i < 2 * cone_targets.size(); ++i)
-        response.emplace(cone_targets[i / 2].column + int(i % 2), y.col(Eigen::Index(i)));
-    }
     // The fixed targets and, once solved, the multipliers and the translation.
     struct Fixed
     {
@@ -723,31 +818,30 @@ make_seamless(const TriangleMesh& tm, HalfedgeUVMap uv, EdgeSeamMap seam,
       Eigen::VectorXd multipliers;
       Vec shift = Vec::Zero();
     };
-    auto columns_of = [](const std::vector<const Target*>& targets) {
-      std::vector<int> c;
+    auto components_of = [](const std::vector<const Target*>& targets) {
+      std::vector<Eigen::Index> c;
       for(const Target* t : targets)
       {
-        c.push_back(t->column);
-        c.push_back(t->column + 1);
+        c.push_back(t->component);
+        c.push_back(t->component + 1);
       }
       return c;
     };
     // The energy increase and the solution of a set of fixed targets.
     auto settle = [&](Fixed& f) {
-      const std::vector<int> c = columns_of(f.targets);
+      const std::vector<Eigen::Index> c = components_of(f.targets);
       const Eigen::Index m = Eigen::Index(c.size());
       Eigen::MatrixXd S(m, m), Gamma(m, 2);
       Eigen::VectorXd h0(m);
       for(Eigen::Index j = 0; j < m; ++j)
       {
-        const Eigen::VectorXd& y = response_of(c[std::size_t(j)]);
-        for(Eigen::Index i = 0; i < m; ++i) S(i, j) = y[c[std::size_t(i)]];
+        const Response& y = response_of(c[std::size_t(j)]);
+        for(Eigen::Index i = 0; i < m; ++i) S(i, j) = y.at[c[std::size_t(i)]];
       }
       for(std::size_t k = 0; k < f.targets.size(); ++k)
       {
         Gamma.block<2, 2>(Eigen::Index(2 * k), 0) = f.targets[k]->gamma;
-        h0.segment<2>(Eigen::Index(2 * k)) =
-          Vec(base[c[2 * k]], base[c[2 * k + 1]]) - f.values[k];
+        h0.segment<2>(Eigen::Index(2 * k)) = Vec(base_value[c[2 * k]], base_value[c[2 * k + 1]]) - f.values[k];
       }
       const Eigen::MatrixXd S_inverse = S.completeOrthogonalDecomposition().pseudoInverse();
       const Eigen::Matrix2d normal = Gamma.transpose() * S_inverse * Gamma;
@@ -756,16 +850,15 @@ make_seamless(const TriangleMesh& tm, HalfedgeUVMap uv, EdgeSeamMap seam,
       f.multipliers = S_inverse * h;
       return 0.5 * h.dot(f.multipliers);
     };
-    auto value_of = [&](const Fixed& f, int column) {
-      double v = base[column];
-      const std::vector<int> c = columns_of(f.targets);
-      for(std::size_t j = 0; j < c.size(); ++j) v -= response_of(c[j])[column] * f.multipliers[Eigen::Index(j)];
+    auto value_of = [&](const Fixed& f, Eigen::Index component) {
+      double v = base_value[component];
+      const std::vector<Eigen::Index> c = components_of(f.targets);
+      for(std::size_t j = 0; j < c.size(); ++j) v -= response_of(c[j]).at[component] * f.multipliers[Eigen::Index(j)];
       return v;
     };
     auto target_value = [&](const Fixed& f, const Target& t) -> Vec {
-      return Vec(value_of(f, t.column), value_of(f, t.column + 1)) + t.gamma * f.shift;
+      return Vec(value_of(f, t.component), value_of(f, t.component + 1)) + t.gamma * f.shift;
     };
-
     // The cones on half-integer points: the combination of least energy among the admissible
     // points nearest to every cone when there are not too many, else greedily, the cone
     // nearest to an admissible point first.
@@ -780,7 +873,7 @@ make_seamless(const TriangleMesh& tm, HalfedgeUVMap uv, EdgeSeamMap seam,
       std::vector<std::vector<Vec>> candidates(nc);
       for(std::size_t i = 0; i < nc; ++i)
       {
-        const Vec p(base[cone_targets[i].column], base[cone_targets[i].column + 1]);
+        const Vec p(base_value[cone_targets[i].component], base_value[cone_targets[i].component + 1]);
         std::vector<Vec> points;
         for(int dx = -3; dx <= 3; ++dx)
           for(int dy = -3; dy <= 3; ++dy)
@@ -800,15 +893,15 @@ make_seamless(const TriangleMesh& tm, HalfedgeUVMap uv, EdgeSeamMap seam,
         all.values.push_back(Vec::Zero());
       }
       settle(all); // computes the responses
-      const std::vector<int> c = columns_of(all.targets);
+      const std::vector<Eigen::Index> c = components_of(all.targets);
       const Eigen::Index m = Eigen::Index(c.size());
       Eigen::MatrixXd S(m, m), Gamma(m, 2);
       Eigen::VectorXd current(m);
       for(Eigen::Index j = 0; j < m; ++j)
       {
-        const Eigen::VectorXd& y = response_of(c[std::size_t(j)]);
-        for(Eigen::Index i = 0; i < m; ++i) S(i, j) = y[c[std::size_t(i)]];
-        current[j] = base[c[std::size_t(j)]];
+        const Response& y = response_of(c[std::size_t(j)]);
+        for(Eigen::Index i = 0; i < m; ++i) S(i, j) = y.at[c[std::size_t(i)]];
+        current[j] = base_value[c[std::size_t(j)]];
       }
       for(std::size_t k = 0; k < nc; ++k) Gamma.block<2, 2>(Eigen::Index(2 * k), 0) = cone_targets[k].gamma;
       const Eigen::MatrixXd S_inverse = S.completeOrthogonalDecomposition().pseudoInverse();
@@ -907,14 +1000,18 @@ make_seamless(const TriangleMesh& tm, HalfedgeUVMap uv, EdgeSeamMap seam,
     }
 
     // The corrected coordinates.
+    Eigen::VectorXd z = base;
+    {
+      const std::vector<Eigen::Index> c = components_of(fixed.targets);
+      for(std::size_t j = 0; j < c.size(); ++j) z -= fixed.multipliers[Eigen::Index(j)] * response_of(c[j]).y;
+    }
     corrected.assign(nw, Vec::Zero());
-    for(std::size_t w = 0; w < nw; ++w)
-      corrected[w] = Vec(value_of(fixed, int(2 * w)), value_of(fixed, int(2 * w + 1))) + fixed.shift;
+    for(std::size_t w = 0; w < nw; ++w) corrected[w] = wedge_point[w].value(z) + fixed.shift;
 
     report.max_cone_offset = 0;
     for(const Target& t : cone_targets)
     {
-      const Vec p = corrected[std::size_t(t.column / 2)];
+      const Vec p = corrected[std::size_t(t.wedge)];
       report.max_cone_offset =
         std::max(report.max_cone_offset, (p - internal::nearest_half_integer_point(p, t.parity)).norm());
     }

@@ -19,6 +19,11 @@
 
 #include <CGAL/Quasiisothermic_layout/internal/lobachevsky.h>
 
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#endif
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -33,6 +38,11 @@ namespace internal {
 /// Angles and cotangents of a triangle from its side lengths `l` (l[k] opposite corner
 /// k). A violated triangle inequality gives (pi, 0, 0) with zero cotangent weights.
 /// Returns false for such a degenerate triangle.
+///
+/// The two smaller angles come from the half-angle formula; the largest is pi minus
+/// them, so that the three angles add up to pi up to one rounding. (Three independent
+/// arctangents add up to pi only up to a few roundings each, with a bias that a sum over
+/// a million triangles turns into an angle sum error of 1e-10.)
 inline bool triangle_angles_from_lengths(const std::array<double, 3>& l, std::array<double, 3>& angle,
                                          std::array<double, 3>& cot)
 {
@@ -54,13 +64,16 @@ inline bool triangle_angles_from_lengths(const std::array<double, 3>& l, std::ar
   }
   const double P = x + (y + z), B = z + (x - y), C = x + (y - z);
   // Half-angle formula: tan(a/2) = sqrt((s-b)(s-c) / (s (s-a))).
-  const double t[3] = {std::sqrt(B * C / (P * A)), std::sqrt(A * C / (P * B)), std::sqrt(A * B / (P * C))};
-  const int index[3] = {ix, iy, iz};
-  for(int k = 0; k < 3; ++k)
-  {
-    angle[index[k]] = 2 * std::atan(t[k]);
-    cot[index[k]] = (1 - t[k] * t[k]) / (2 * t[k]);
-  }
+  const double ty = std::sqrt(A * C / (P * B)), tz = std::sqrt(A * B / (P * C));
+  const double ay = 2 * std::atan(ty), az = 2 * std::atan(tz);
+  angle[iy] = ay;
+  angle[iz] = az;
+  angle[ix] = (pi - ay) - az; // the largest angle: at least pi/3, so no cancellation
+  cot[iy] = (1 - ty * ty) / (2 * ty);
+  cot[iz] = (1 - tz * tz) / (2 * tz);
+  // cot(a_x) = cot(pi - a_y - a_z) = (1 - cot a_y cot a_z) / (cot a_y + cot a_z), with
+  // cot a_y + cot a_z > 0 since a_y + a_z < pi.
+  cot[ix] = (1 - cot[iy] * cot[iz]) / (cot[iy] + cot[iz]);
   return true;
 }
 
@@ -74,8 +87,30 @@ struct Conformal_evaluation
   std::size_t degenerate_triangles = 0;
 };
 
+/// Calls `f(b)` for every block `b` in [0, blocks), in parallel when TBB is available.
+template <class Function>
+void for_each_conformal_block(std::size_t blocks, const Function& f)
+{
+#ifdef CGAL_LINKED_WITH_TBB
+  if(blocks > 1)
+  {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+      for(std::size_t b = r.begin(); b != r.end(); ++b) f(b);
+    });
+    return;
+  }
+#endif
+  for(std::size_t b = 0; b < blocks; ++b) f(b);
+}
+
 /// The energy over arrays: `corner_vertex[f][k]`, `opposite_edge[f][k]` and the log
 /// lengths of the edges.
+///
+/// An evaluation computes the angles and cotangents per corner in blocks of faces (in
+/// parallel with TBB), then gathers the angle sums per vertex and the weights per edge.
+/// Every sum is taken in an order that depends only on the mesh, so the results are the
+/// same bit for bit with any number of threads. The work arrays are members: one object
+/// serves one evaluation at a time.
 class Conformal_energy
 {
 public:
@@ -84,11 +119,36 @@ public:
                    std::vector<double> target_angle_sum)
     : corner_vertex_(corner_vertex), opposite_edge_(opposite_edge), log_length_(std::move(log_length)),
       target_(std::move(target_angle_sum))
-  {}
+  {
+    // Corners around each vertex (compressed rows) and the (one or two) corners opposite
+    // each edge.
+    const std::size_t n = target_.size(), faces = corner_vertex_.size();
+    vertex_corner_start_.assign(n + 1, 0);
+    for(const auto& cv : corner_vertex_)
+      for(int k = 0; k < 3; ++k) ++vertex_corner_start_[std::size_t(cv[k]) + 1];
+    for(std::size_t i = 0; i < n; ++i) vertex_corner_start_[i + 1] += vertex_corner_start_[i];
+    vertex_corners_.resize(3 * faces);
+    std::vector<int> fill(vertex_corner_start_.begin(), vertex_corner_start_.end() - 1);
+    edge_corners_.assign(log_length_.size(), {-1, -1});
+    for(std::size_t f = 0; f < faces; ++f)
+      for(int k = 0; k < 3; ++k)
+      {
+        const int c = int(3 * f) + k;
+        vertex_corners_[std::size_t(fill[std::size_t(corner_vertex_[f][k])]++)] = c;
+        auto& ec = edge_corners_[std::size_t(opposite_edge_[f][k])];
+        (ec[0] < 0 ? ec[0] : ec[1]) = c;
+      }
+  }
 
   std::size_t number_of_vertices() const { return target_.size(); }
   std::size_t number_of_edges() const { return log_length_.size(); }
   const std::vector<double>& target_angle_sums() const { return target_; }
+
+  /// Subtracts `c` from every target angle sum. It is applied to the small difference
+  /// between a target and an angle sum, so that a correction far below the rounding unit
+  /// of the targets themselves (e.g. 1e-16 to make them satisfy Gauss-Bonnet) is not lost.
+  void set_target_correction(double c) { target_correction_ = c; }
+  double target_correction() const { return target_correction_; }
 
   /// The new log lengths x_k and angles of face f at u.
   void face_angles(std::size_t f, const std::vector<double>& u, std::array<double, 3>& x,
@@ -107,31 +167,75 @@ public:
   void evaluate(const std::vector<double>& u, Conformal_evaluation& out, bool weights) const
   {
     const double pi = 3.14159265358979323846;
-    const std::size_t n = target_.size();
-    out.gradient.assign(target_.begin(), target_.end());
-    if(weights) out.edge_weight.assign(log_length_.size(), 0.0);
-    out.degenerate_triangles = 0;
-    double energy = 0, magnitude = 0;
-    std::array<double, 3> x, angle, cot;
-    for(std::size_t f = 0; f < corner_vertex_.size(); ++f)
-    {
-      face_angles(f, u, x, angle, cot);
-      if(angle[0] == 0 || angle[1] == 0 || angle[2] == 0) ++out.degenerate_triangles;
-      const auto& cv = corner_vertex_[f];
-      double F = 0;
-      for(int k = 0; k < 3; ++k)
+    const std::size_t n = target_.size(), faces = corner_vertex_.size();
+    corner_angle_.resize(3 * faces);
+    if(weights) corner_half_cot_.resize(3 * faces);
+    const std::size_t blocks = (faces + block_size - 1) / block_size;
+    block_energy_.assign(blocks, 0.0);
+    block_magnitude_.assign(blocks, 0.0);
+    block_degenerate_.assign(blocks, 0);
+
+    for_each_conformal_block(blocks, [&](std::size_t b) {
+      double energy = 0, magnitude = 0;
+      std::size_t degenerate = 0;
+      std::array<double, 3> x, angle, cot;
+      const std::size_t end = std::min(faces, (b + 1) * block_size);
+      for(std::size_t f = b * block_size; f < end; ++f)
       {
-        F += angle[k] * x[k] + lobachevsky(angle[k]);
-        out.gradient[cv[k]] -= angle[k];
-        if(weights) out.edge_weight[opposite_edge_[f][k]] += 0.5 * cot[k];
+        face_angles(f, u, x, angle, cot);
+        if(angle[0] == 0 || angle[1] == 0 || angle[2] == 0) ++degenerate;
+        const auto& cv = corner_vertex_[f];
+        double F = 0;
+        for(int k = 0; k < 3; ++k)
+        {
+          F += angle[k] * x[k] + lobachevsky(angle[k]);
+          corner_angle_[3 * f + k] = angle[k];
+          if(weights) corner_half_cot_[3 * f + k] = 0.5 * cot[k];
+        }
+        const double corner_terms = pi * (u[cv[0]] + u[cv[1]] + u[cv[2]]);
+        energy += 2 * F - corner_terms;
+        magnitude += std::abs(2 * F) + std::abs(corner_terms);
       }
-      const double corner_terms = pi * (u[cv[0]] + u[cv[1]] + u[cv[2]]);
-      energy += 2 * F - corner_terms;
-      magnitude += std::abs(2 * F) + std::abs(corner_terms);
+      block_energy_[b] = energy;
+      block_magnitude_[b] = magnitude;
+      block_degenerate_[b] = degenerate;
+    });
+
+    out.gradient.resize(n);
+    for_each_conformal_block((n + block_size - 1) / block_size, [&](std::size_t b) {
+      const std::size_t end = std::min(n, (b + 1) * block_size);
+      for(std::size_t i = b * block_size; i < end; ++i)
+      {
+        double sum = 0;
+        for(int c = vertex_corner_start_[i]; c < vertex_corner_start_[i + 1]; ++c) sum += corner_angle_[vertex_corners_[c]];
+        out.gradient[i] = (target_[i] - sum) - target_correction_;
+      }
+    });
+    if(weights)
+    {
+      const std::size_t ne = log_length_.size();
+      out.edge_weight.resize(ne);
+      for_each_conformal_block((ne + block_size - 1) / block_size, [&](std::size_t b) {
+        const std::size_t end = std::min(ne, (b + 1) * block_size);
+        for(std::size_t e = b * block_size; e < end; ++e)
+        {
+          const auto& ec = edge_corners_[e];
+          out.edge_weight[e] = (ec[0] < 0 ? 0.0 : corner_half_cot_[ec[0]]) + (ec[1] < 0 ? 0.0 : corner_half_cot_[ec[1]]);
+        }
+      });
+    }
+
+    double energy = 0, magnitude = 0;
+    out.degenerate_triangles = 0;
+    for(std::size_t b = 0; b < blocks; ++b)
+    {
+      energy += block_energy_[b];
+      magnitude += block_magnitude_[b];
+      out.degenerate_triangles += block_degenerate_[b];
     }
     for(std::size_t i = 0; i < n; ++i)
     {
-      energy += target_[i] * u[i];
+      energy += target_[i] * u[i] - target_correction_ * u[i];
       magnitude += std::abs(target_[i] * u[i]);
     }
     out.energy = energy;
@@ -145,11 +249,53 @@ public:
     return e.energy;
   }
 
+  /// Bounds on the round-off of the angle sum errors that `evaluate` computes at u, per
+  /// vertex (radians). The new log lengths carry an absolute error of about
+  /// eps (|log l| + |u_i| + |u_j|), which the angles pass on multiplied by their
+  /// derivatives (cotangent weights); the angle formulas and the sum over the corners add
+  /// a few roundings of pi each.
+  std::vector<double> angle_error_round_off_bounds(const std::vector<double>& u) const
+  {
+    const double eps = std::numeric_limits<double>::epsilon(), pi = 3.14159265358979323846;
+    const std::size_t n = target_.size(), faces = corner_vertex_.size();
+    std::vector<double> face_bound(faces), bound(n);
+    for_each_conformal_block((faces + block_size - 1) / block_size, [&](std::size_t b) {
+      std::array<double, 3> x, angle, cot;
+      const std::size_t end = std::min(faces, (b + 1) * block_size);
+      for(std::size_t f = b * block_size; f < end; ++f)
+      {
+        face_angles(f, u, x, angle, cot);
+        double size = 1, sensitivity = 0;
+        for(int k = 0; k < 3; ++k)
+        {
+          size = std::max(size, std::abs(log_length_[opposite_edge_[f][k]]) + 2 * std::abs(u[corner_vertex_[f][k]]));
+          sensitivity += std::abs(cot[k]);
+        }
+        face_bound[f] = eps * (8 * pi + 2 * size * sensitivity);
+      }
+    });
+    for(std::size_t i = 0; i < n; ++i)
+    {
+      double b = 2 * eps * std::abs(target_[i]);
+      for(int c = vertex_corner_start_[i]; c < vertex_corner_start_[i + 1]; ++c) b += face_bound[std::size_t(vertex_corners_[c] / 3)];
+      bound[i] = b;
+    }
+    return bound;
+  }
+
 private:
+  static constexpr std::size_t block_size = 4096;
+
   const std::vector<std::array<int, 3>>& corner_vertex_;
   const std::vector<std::array<int, 3>>& opposite_edge_;
   std::vector<double> log_length_;
   std::vector<double> target_;
+  double target_correction_ = 0;
+  std::vector<int> vertex_corner_start_, vertex_corners_;
+  std::vector<std::array<int, 2>> edge_corners_;
+  // Work space of `evaluate`, kept between calls.
+  mutable std::vector<double> corner_angle_, corner_half_cot_, block_energy_, block_magnitude_;
+  mutable std::vector<std::size_t> block_degenerate_;
 };
 
 } // namespace internal
