@@ -440,22 +440,49 @@ inline double corners_by_wedge(const Intrinsic_triangulation& input, const Intri
                                const std::vector<std::array<std::array<double, 2>, 3>>& corner,
                                std::vector<std::array<std::array<double, 2>, 3>>& input_corner)
 {
-  std::map<std::pair<int, int>, std::array<double, 2>> wedge_position;
+  // A wedge is keyed by its vertex and the fixed edge that bounds it (-1 for a whole star).
+  // Most vertices have one wedge: it is kept by vertex; the further wedges of the vertices
+  // on fixed edges go to a map.
+  int vertices = 0;
+  for(const auto& c : tri.corner_vertex)
+    for(int v : c) vertices = std::max(vertices, v + 1);
+  constexpr int no_wedge = std::numeric_limits<int>::min();
+  std::vector<int> first_key(static_cast<std::size_t>(vertices), no_wedge);
+  std::vector<std::array<double, 2>> first_position(static_cast<std::size_t>(vertices));
+  std::map<std::pair<int, int>, std::array<double, 2>> further;
   double disagreement = 0;
   for(std::size_t f = 0; f < tri.number_of_faces(); ++f)
     for(int k = 0; k < 3; ++k)
     {
-      const std::pair<int, int> key{tri.corner_vertex[f][k], tri.wedge_key(int(f), k)};
-      const auto [it, inserted] = wedge_position.emplace(key, corner[f][k]);
-      if(!inserted)
-        disagreement = std::max(disagreement, std::hypot(it->second[0] - corner[f][k][0], it->second[1] - corner[f][k][1]));
+      const int v = tri.corner_vertex[f][k], key = tri.wedge_key(int(f), k);
+      const std::array<double, 2>& p = corner[f][k];
+      const std::array<double, 2>* known = nullptr;
+      if(first_key[std::size_t(v)] == no_wedge)
+      {
+        first_key[std::size_t(v)] = key;
+        first_position[std::size_t(v)] = p;
+      }
+      else if(first_key[std::size_t(v)] == key)
+        known = &first_position[std::size_t(v)];
+      else
+      {
+        const auto [it, inserted] = further.emplace(std::make_pair(v, key), p);
+        if(!inserted) known = &it->second;
+      }
+      if(known) disagreement = std::max(disagreement, std::hypot((*known)[0] - p[0], (*known)[1] - p[1]));
     }
   input_corner.assign(input.number_of_faces(), {});
   for(std::size_t f = 0; f < input.number_of_faces(); ++f)
     for(int k = 0; k < 3; ++k)
     {
-      const auto it = wedge_position.find({input.corner_vertex[f][k], input.wedge_key(int(f), k)});
-      if(it == wedge_position.end())
+      const int v = input.corner_vertex[f][k], key = input.wedge_key(int(f), k);
+      if(v < vertices && first_key[std::size_t(v)] == key)
+      {
+        input_corner[f][k] = first_position[std::size_t(v)];
+        continue;
+      }
+      const auto it = further.find({v, key});
+      if(it == further.end())
         throw std::logic_error("a wedge of the input has no corner in the intrinsic triangulation");
       input_corner[f][k] = it->second;
     }
