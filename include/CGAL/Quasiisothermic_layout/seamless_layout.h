@@ -827,17 +827,24 @@ make_seamless(const TriangleMesh& tm, HalfedgeUVMap uv, EdgeSeamMap seam,
       }
       return c;
     };
-    // The energy increase and the solution of a set of fixed targets.
-    auto settle = [&](Fixed& f) {
-      const std::vector<Eigen::Index> c = components_of(f.targets);
+    // The Schur complement of the fixed components c: the responses to them, at them.
+    auto schur_complement = [&](const std::vector<Eigen::Index>& c) {
       const Eigen::Index m = Eigen::Index(c.size());
-      Eigen::MatrixXd S(m, m), Gamma(m, 2);
-      Eigen::VectorXd h0(m);
+      Eigen::MatrixXd S(m, m);
       for(Eigen::Index j = 0; j < m; ++j)
       {
         const Response& y = response_of(c[std::size_t(j)]);
         for(Eigen::Index i = 0; i < m; ++i) S(i, j) = y.at[c[std::size_t(i)]];
       }
+      return S;
+    };
+    // The energy increase and the solution of a set of fixed targets.
+    auto settle = [&](Fixed& f) {
+      const std::vector<Eigen::Index> c = components_of(f.targets);
+      const Eigen::Index m = Eigen::Index(c.size());
+      const Eigen::MatrixXd S = schur_complement(c);
+      Eigen::MatrixXd Gamma(m, 2);
+      Eigen::VectorXd h0(m);
       for(std::size_t k = 0; k < f.targets.size(); ++k)
       {
         Gamma.block<2, 2>(Eigen::Index(2 * k), 0) = f.targets[k]->gamma;
@@ -895,14 +902,10 @@ make_seamless(const TriangleMesh& tm, HalfedgeUVMap uv, EdgeSeamMap seam,
       settle(all); // computes the responses
       const std::vector<Eigen::Index> c = components_of(all.targets);
       const Eigen::Index m = Eigen::Index(c.size());
-      Eigen::MatrixXd S(m, m), Gamma(m, 2);
+      const Eigen::MatrixXd S = schur_complement(c);
+      Eigen::MatrixXd Gamma(m, 2);
       Eigen::VectorXd current(m);
-      for(Eigen::Index j = 0; j < m; ++j)
-      {
-        const Response& y = response_of(c[std::size_t(j)]);
-        for(Eigen::Index i = 0; i < m; ++i) S(i, j) = y.at[c[std::size_t(i)]];
-        current[j] = base_value[c[std::size_t(j)]];
-      }
+      for(Eigen::Index j = 0; j < m; ++j) current[j] = base_value[c[std::size_t(j)]];
       for(std::size_t k = 0; k < nc; ++k) Gamma.block<2, 2>(Eigen::Index(2 * k), 0) = cone_targets[k].gamma;
       const Eigen::MatrixXd S_inverse = S.completeOrthogonalDecomposition().pseudoInverse();
       const Eigen::Matrix2d normal = Gamma.transpose() * S_inverse * Gamma;
