@@ -38,10 +38,9 @@ ACCEPTED_REFUSALS = ("zero-area", "too few for")
 KNOWN_FAILURES = {
     "blob.off": "the seamless rounding leaves inconsistent integer translations",
     "cylinder_locally_refined.off": "degenerate triangles at the boundary need boundary flips (doubled mesh)",
-    "lion-head.off": "a -pi cone on a low-valence vertex folds its triangles in the layout",
-    "mannequin-devil.off": "a -pi cone on a low-valence vertex folds its triangles in the layout",
+    "lion-head.off": "the S-isothermic optimisation stops at 60 iterations, residuals 2e-2, off the surface",
     "mushroom.off": "the S-isothermic residuals stop at 1e-3",
-    "three_peaks.off": "the S-isothermic residuals stop at 6e-3",
+    "three_peaks.off": "the S-isothermic optimisation stops at 60 iterations, residuals 1e-2, off the surface",
 }
 
 

@@ -253,6 +253,18 @@ inline void prescan_off(std::istream& in, const std::string& name, std::size_t b
   };
   std::string line;
   std::vector<double> entries;
+  // CGAL converts the first three color entries to bytes unchecked: as they are when all
+  // three are integers, else times 255.
+  auto check_color_range = [&](std::size_t first, std::size_t count, const char* what, std::size_t index) {
+    if(!colors || count < 3) return;
+    bool fractional = false;
+    for(std::size_t k = first; k < first + 3; ++k) fractional = fractional || entries[k] != std::floor(entries[k]);
+    const double top = fractional ? 1.0 : 255.0;
+    for(std::size_t k = first; k < first + 3; ++k)
+      if(!(entries[k] >= 0 && entries[k] <= top))
+        throw Input_error("'" + name + "': " + what + " " + std::to_string(index) + " has the color entry " +
+                          format_number(entries[k]) + ", outside " + (fractional ? "0 to 1" : "0 to 255"));
+  };
   auto read_line = [&]() -> bool {
     in >> CGAL::skip_comment_OFF;
     in.clear(in.rdstate() & ~std::ios::failbit);
@@ -280,6 +292,7 @@ inline void prescan_off(std::istream& in, const std::string& name, std::size_t b
       throw Input_error("'" + name + "': vertex " + std::to_string(i) + " has " + std::to_string(entries.size()) +
                         " readable numbers, " + std::to_string(min_entries) + " needed ('" + excerpt(line) + "')");
     check_colors(vertex_colors, entries.size() - min_entries, "vertex", i);
+    check_color_range(min_entries, entries.size() - min_entries, "vertex", i);
   }
   for(std::size_t f = 0; f < nf; ++f)
   {
@@ -298,6 +311,7 @@ inline void prescan_off(std::istream& in, const std::string& name, std::size_t b
       throw Input_error("'" + name + "': face " + std::to_string(f) + " has " + std::to_string(n) +
                         " vertices (at least 3 needed)");
     check_colors(face_colors, entries.size() - 1 - n, "face", f);
+    check_color_range(1 + n, entries.size() - 1 - n, "face", f);
     for(std::size_t k = 1; k <= n; ++k)
       if(!(entries[k] >= 0) || entries[k] != std::floor(entries[k]) || entries[k] >= double(nv))
         throw Input_error("'" + name + "': face " + std::to_string(f) + " refers to vertex " +

@@ -19,10 +19,8 @@
 #include <CGAL/Quasiisothermic_layout/place_cones_at_umbilics.h>
 #include <CGAL/Quasiisothermic_layout/seamless_layout.h>
 
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
-#ifdef CGAL_QISO_USE_CHOLMOD
-#include <Eigen/CholmodSupport>
-#endif
 
 #include <algorithm>
 #include <cmath>
@@ -100,7 +98,10 @@ void interpolate_curvature_to_inserted_vertices(Mesh& mesh, const std::vector<In
 /// "v:kmax", "v:kmin", "v:dmax", with the total that the boundary angles of "e:alpha" require.
 /// With --cone-placement umbilic, each cone whose umbilic was located moves onto a vertex
 /// inserted there (the mesh changes; the curvature maps are interpolated to the new vertex).
-inline Detected_cones detect_cones_for_pipeline(Pipeline& p)
+/// `settings` are the lengths of the detection (the layout stage coarsens them on folds).
+using Cone_detection_parameters = CGAL::Quasiisothermic_layout::Curvature_line_singularity_parameters;
+inline Detected_cones detect_cones_for_pipeline(Pipeline& p,
+                                                const Cone_detection_parameters& settings = Cone_detection_parameters())
 {
   namespace QL = CGAL::Quasiisothermic_layout;
   Mesh& mesh = p.input.mesh;
@@ -114,7 +115,6 @@ inline Detected_cones detect_cones_for_pipeline(Pipeline& p)
   std::vector<double> theta(mesh.number_of_vertices(), 0.0);
   const QL::Boundary_angles_summary boundary =
     QL::compute_boundary_angles(mesh, alpha, CGAL::make_property_map(theta));
-  const QL::Curvature_line_singularity_parameters settings;
   const auto found =
     QL::detect_curvature_line_cones(mesh, kmax, kmin, dmax, alpha, boundary.required_cone_curvature_over_pi, settings);
 
@@ -202,19 +202,19 @@ inline double refit_log_scale(Mesh& mesh, const Mesh::Property_map<Mesh::Halfedg
   }
   Eigen::SparseMatrix<double> A(n, n);
   A.setFromTriplets(triplets.begin(), triplets.end());
-  // A sums [1 1; 1 1] over the edges: positive definite, as a triangle mesh is not bipartite.
-  Eigen::VectorXd u;
-  bool solved = false;
-#ifdef CGAL_QISO_USE_CHOLMOD
-  {
-    Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> cholesky;
-    cholesky.cholmod().print = 0;
-    cholesky.compute(A);
-    if(cholesky.info() == Eigen::Success) u = cholesky.solve(b);
-    solved = cholesky.info() == Eigen::Success;
-  }
-#endif
-  if(!solved)
+  // A sums [1 1; 1 1] over the edges (the signless Laplacian of the edge graph): positive
+  // definite, as a triangle mesh is not bipartite, and well conditioned, as every vertex
+  // lies on triangles (odd cycles) of its own. Conjugate gradients from the conformal
+  // factors, which the correction changes little, converge in a few dozen steps; a direct
+  // solve is the fallback.
+  Eigen::VectorXd u(n);
+  for(auto v : mesh.vertices()) u[int(v)] = log_scale[v];
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg;
+  cg.setTolerance(1e-13);
+  cg.setMaxIterations(std::max(200, n / 100));
+  cg.compute(A);
+  if(cg.info() == Eigen::Success) u = cg.solveWithGuess(b, u);
+  if(cg.info() != Eigen::Success || !u.allFinite())
   {
     const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
     if(ldlt.info() != Eigen::Success) throw std::runtime_error("the log scale of the seamless layout cannot be fitted");

@@ -135,14 +135,7 @@ inline void run_layout_stage(Pipeline& p, Output_files& out)
   const std::string& choice = p.options.cones;
   if(choice == "none")
     cone_report["source"] = "none";
-  else if(choice == "auto")
-  {
-    Detected_cones detected = detect_cones_for_pipeline(p);
-    cones = std::move(detected.cones);
-    cone_report["source"] = "auto";
-    cone_report["detection"] = std::move(detected.report);
-  }
-  else
+  else if(choice != "auto")
   {
     cones = read_cone_file(choice, p.input);
     cone_report["source"] = choice;
@@ -156,40 +149,55 @@ inline void run_layout_stage(Pipeline& p, Output_files& out)
   Mesh::Property_map<Mesh::Halfedge_index, Kernel::Point_2> uv;
   Mesh::Property_map<Mesh::Vertex_index, double> log_scale;
   Mesh::Property_map<Mesh::Edge_index, bool> seam;
-  bool created;
-  std::tie(uv, created) = mesh.add_property_map<Mesh::Halfedge_index, Kernel::Point_2>("h:uv", Kernel::Point_2(0, 0));
-  std::tie(log_scale, created) = mesh.add_property_map<Mesh::Vertex_index, double>("v:log_scale", 0.0);
-  std::tie(seam, created) = mesh.add_property_map<Mesh::Edge_index, bool>("e:seam", false);
-
-  QL::Quasiisothermic_parameterization<Mesh> parameterization(options);
-  QL::Parameterization_report r;
-  try
-  {
-    r = parameterization.parameterize(mesh, alpha, cones, uv, log_scale, seam);
-  }
-  catch(...)
-  {
+  auto remove_results = [&] {
     mesh.remove_property_map(uv);
     mesh.remove_property_map(log_scale);
     mesh.remove_property_map(seam);
-    throw;
-  }
-  p.cones = cones;
-  // With cones the layout has cuts; the seamless correction makes the grid continue across them.
-  if(r.seam_edges > 0)
+  };
+  QL::Parameterization_report r;
+  // Automatic cones closer to each other than the grid resolves cannot all sit on
+  // half-integer points: the seamless correction then folds triangles between them, and the
+  // quad extraction would refuse the layout. The cones are then found again on a coarser
+  // scale (a larger cancellation radius and smoothing length), at most twice; a clean field
+  // keeps the cones of the first round. Vertices inserted at umbilics in an earlier round
+  // stay: they lie on the input's triangles.
+  QL::Curvature_line_singularity_parameters detection;
+  Json seamless_report;
+  const int max_coarsenings = choice == "auto" ? 2 : 0;
+  for(int coarsening = 0;; ++coarsening)
   {
+    if(choice == "auto")
+    {
+      Detected_cones detected = detect_cones_for_pipeline(p, detection);
+      cones = std::move(detected.cones);
+      cone_report["source"] = "auto";
+      cone_report["detection"] = std::move(detected.report);
+      cone_report["detection"]["coarsenings"] = coarsening;
+    }
+    bool created;
+    std::tie(uv, created) = mesh.add_property_map<Mesh::Halfedge_index, Kernel::Point_2>("h:uv", Kernel::Point_2(0, 0));
+    std::tie(log_scale, created) = mesh.add_property_map<Mesh::Vertex_index, double>("v:log_scale", 0.0);
+    std::tie(seam, created) = mesh.add_property_map<Mesh::Edge_index, bool>("e:seam", false);
+    QL::Quasiisothermic_parameterization<Mesh> parameterization(options);
     try
     {
-      p.report["seamless"] = make_layout_seamless(p);
+      r = parameterization.parameterize(mesh, alpha, cones, uv, log_scale, seam);
+      p.cones = cones;
+      // With cones the layout has cuts; the seamless correction makes the grid continue across them.
+      if(r.seam_edges > 0) seamless_report = make_layout_seamless(p);
     }
     catch(...)
     {
-      mesh.remove_property_map(uv);
-      mesh.remove_property_map(log_scale);
-      mesh.remove_property_map(seam);
+      remove_results();
       throw;
     }
+    const bool folded = r.seam_edges > 0 && seamless_report["flipped_triangles"].number() > 0;
+    if(!folded || coarsening == max_coarsenings) break;
+    remove_results();
+    detection.cancellation_radius *= 8.0 / 3.0;
+    detection.smoothing_length *= 1.5;
   }
+  if(r.seam_edges > 0) p.report["seamless"] = std::move(seamless_report);
   const QL::Modulus_statistics modulus = QL::compute_modulus(mesh, alpha, uv);
 
   Json& b = p.report["boundary"];

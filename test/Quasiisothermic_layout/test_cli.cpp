@@ -784,6 +784,26 @@ TEST_F(Cli, ColoredOffLines)
                  {"face 0 has 2 color entries"});
   expect_refused(file("texture.off", "STOFF\n3 1 0\n0 0 0 0 0\n1 0 0 1 0\n0 1 0 0 1\n3 0 1 2\n"),
                  {"texture coordinates"});
+  // It also turns them into bytes unchecked: integers must be bytes, fractions in [0, 1].
+  expect_refused(file("large_color.off", "COFF\n3 1 0\n0 0 0 256 0 0\n1 0 0 1 2 3\n0 1 0 1 2 3\n3 0 1 2\n"),
+                 {"vertex 0 has the color entry 256, outside 0 to 255"});
+  expect_refused(file("negative_color.off", "COFF\n3 1 0\n0 0 0 1 2 3\n1 0 0 1 -2 3\n0 1 0 1 2 3\n3 0 1 2\n"),
+                 {"vertex 1 has the color entry -2, outside 0 to 255"});
+  expect_refused(file("fraction_color.off", "COFF\n3 1 0\n0 0 0 0.5 0.5 0.5\n1 0 0 0.5 2 0\n0 1 0 0 0 0\n3 0 1 2\n"),
+                 {"vertex 1 has the color entry 2, outside 0 to 1"});
+  expect_refused(file("face_color_range.off", "COFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 0.5 1e9 0\n"),
+                 {"face 0 has the color entry", "outside 0 to 1"});
+  // Colors in range are read, and ignored.
+  {
+    const Soup s = grid(8);
+    std::ostringstream off;
+    off << "COFF\n" << s.points.size() << ' ' << s.faces.size() << " 0\n";
+    for(std::size_t i = 0; i < s.points.size(); ++i)
+      off << number(s.points[i][0]) << ' ' << number(s.points[i][1]) << ' ' << number(s.points[i][2])
+          << (i % 2 ? " 255 0 128\n" : " 0.25 1 0\n");
+    for(const auto& f : s.faces) off << "3 " << f[0] << ' ' << f[1] << ' ' << f[2] << " 0 0 255\n";
+    expect_accepted(file("colors_in_range.off", off.str()), "colors", curvature_only());
+  }
 }
 
 // Inputs found by the fuzzer (test/Quasiisothermic_layout/fuzz) that crashed or misbehaved
@@ -798,6 +818,10 @@ TEST_F(Cli, FuzzerFindings)
     // signed overflow (UBSan) in CGAL's OFF header parser, which adds the announced vertex
     // and face counts in int arithmetic.
     {"off_header_overflow.off", "NOFF\n\n  1031030002  102103000 0 0 \n 0\x1f 0 0 \n  0 \n"},
+    // float-cast-overflow (UBSan) in CGAL::File_scanner_OFF::scan_color: the color entry 5
+    // among fractional ones, turned into the byte 5 * 255; the header's third count is on
+    // the vertex line.
+    {"coff_color_range.off", "COFF\n 1 0\n0 0 0 0 5 1 .55555"},
   };
   for(const auto& [name, content] : findings) expect_refused(file(name, content), {});
 }
