@@ -1017,6 +1017,15 @@ inline Input_mesh parse_input_mesh(const std::string& content, const std::string
   result.triangulated_faces = result.repairs.triangulated_polygons;
   if(result.repairs.triangulated_polygons > 0 && !PMP::triangulate_faces(mesh))
     throw Input_error(at + ": a polygon face could not be triangulated");
+  // Where the triangulation falls back to filling the polygon as a hole it removes the face
+  // and recycles its elements: nothing is left removed, but the mesh is marked as holding
+  // garbage until it is collected (which keeps the vertex indices, no vertex being removed).
+  if(mesh.has_garbage())
+  {
+    if(mesh.number_of_removed_vertices() != 0)
+      throw Input_error(at + ": the triangulation of a polygon face removed a vertex");
+    mesh.collect_garbage();
+  }
 
   // Zero-area triangles (collinear corners, decided exactly).
   auto is_degenerate = [&](Mesh::Face_index f) {

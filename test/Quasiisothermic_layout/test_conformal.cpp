@@ -1599,3 +1599,22 @@ TEST(Parameterization, FallsBackToIntrinsicDelaunayFlipsWhenTheFixedMeshHasNoFla
   EXPECT_LT(s.max_seam_defect, 1e-8);
   EXPECT_LT(s.max_cone_offset, 1e-8);
 }
+
+TEST(InputMesh, PolygonFilledAsAHoleLeavesNoGarbage)
+{
+  // A fuzzer finding: a pentagon with a spike vertex, whose triangulation falls back to
+  // filling the polygon as a hole; the mesh was handed on marked as holding garbage. It must
+  // leave the reader as a clean triangle mesh whose vertex map still holds (file vertex 6,
+  // a duplicate of vertex 3, merged into it).
+  const std::string obj = "v 0 0 0\nv 1 4  4 0\nv 0 1 0\nv 1 0 0\nv 4 1 0\nv 0 1 0\nf 1 2  4 5 6\n";
+  const qiso::Input_mesh input = qiso::parse_input_mesh(obj, "obj", "pentagon.obj");
+  const qiso::Mesh& m = input.mesh;
+  EXPECT_FALSE(m.has_garbage());
+  EXPECT_TRUE(m.is_valid(false));
+  EXPECT_TRUE(CGAL::is_triangle_mesh(m));
+  EXPECT_EQ(m.number_of_faces(), 3u);
+  EXPECT_EQ(input.repairs.triangulated_polygons, 1u);
+  ASSERT_EQ(input.mesh_vertex_of_file_vertex.size(), input.file_vertices);
+  for(std::size_t i = 0; i < input.file_vertices; ++i)
+    ASSERT_LT(input.mesh_vertex_of_file_vertex[i], m.number_of_vertices());
+}
