@@ -264,7 +264,8 @@ Vec2 parameters_at(const Mesh& input, const AABB_tree& tree, const Reference_sur
   const auto [f, b] = locate(input, tree, p);
   Vec2 st(0, 0);
   int k = 0;
-  for(vertex_descriptor v : vertices_around_face(input.halfedge(f), input)) st += b[std::size_t(k++)] * ref.parameters[std::size_t(v)];
+  for(vertex_descriptor v : vertices_around_face(input.halfedge(f), input))
+    st += b[std::size_t(k++)] * ref.parameters.at(std::size_t(v)); // `input` must be the reference mesh itself
   return st;
 }
 
@@ -1547,7 +1548,10 @@ TEST(QuadExtraction, QuadricsAndRoofThroughThePipelineWithCones)
       std::vector<Vec3> cone_points;
       for(const auto& c : p.cones) cone_points.push_back(xyz(m.point(c.vertex)));
       EXPECT_EQ(p.cones.size(), name == "roof" ? 4u : 2u);
-      const Pipeline_figures f = check_pipeline_quads(p.quads, m, ref, S, cone_points);
+      // Placing a cone at an umbilic may insert a vertex into `m`; the same surface with the
+      // vertices of `ref` is what the figures are taken on.
+      const Mesh reference_mesh = to_mesh(ref);
+      const Pipeline_figures f = check_pipeline_quads(p.quads, reference_mesh, ref, S, cone_points);
       const double modulus = p.report["modulus"]["mean"].number() * 180 / pi;
       EXPECT_GE(f.faces, 300u);
       EXPECT_LE(f.faces, 5000u);
