@@ -11,7 +11,9 @@
 #   ACCEPTED_REFUSALS (e.g. zero-area triangles it cannot repair);
 # - any other mesh must be refused cleanly: exit code 1, one line on stderr, no output.
 # A crash, a hang (per-mesh time limit), invalid output, inner-quad S-isothermic residuals
-# above 1e-4 after optimisation, or a topology disagreement fails the sweep. It prints one table row per mesh and a closing "sweep: N passed, M failed" line.
+# above 1e-4 after optimisation, a successful run that prints anything but the warnings of
+# its report.json (residuals above 1e-4 must be one), or a topology disagreement fails the
+# sweep. It prints one table row per mesh and a closing "sweep: N passed, M failed" line.
 
 import argparse
 import json
@@ -38,9 +40,9 @@ ACCEPTED_REFUSALS = ("zero-area", "too few for")
 KNOWN_FAILURES = {
     "blob.off": "the seamless rounding leaves inconsistent integer translations",
     "cylinder_locally_refined.off": "degenerate triangles at the boundary need boundary flips (doubled mesh)",
-    "lion-head.off": "the S-isothermic optimisation stops at 60 iterations, residuals 2e-2, off the surface",
-    "mushroom.off": "the S-isothermic residuals stop at 1e-3",
-    "three_peaks.off": "the S-isothermic optimisation stops at 60 iterations, residuals 1e-2, off the surface",
+    "lion-head.off": "the quad mesh of 17 cones is far from a curvature-line net: the S-isothermic optimisation stops at 60 iterations, residuals 2e-2, 1.1 diagonals off the surface (qiso warns)",
+    "mushroom.off": "the S-isothermic residuals stop at 2e-3, 0.3 diagonals off the surface (qiso warns)",
+    "three_peaks.off": "the quad mesh is far from a curvature-line net: the S-isothermic optimisation stops at 60 iterations, residuals 1e-2, 0.8 diagonals off the surface (qiso warns)",
 }
 
 
@@ -397,6 +399,15 @@ def main():
             problems, stages, report = check_outputs(out, file_vertices)
             residual_problems, figures = residual_check(report, stages)
             problems += residual_problems
+            # A run that succeeded prints nothing but its warnings, the same as report.json lists;
+            # residuals above the limit are one of them.
+            lines = err.splitlines()
+            if any(not line.startswith("qiso: warning: ") for line in lines):
+                problems.append("stderr of a successful run: %r" % err[:200])
+            elif [line[len("qiso: warning: "):] for line in lines] != report.get("warnings", []):
+                problems.append("the warnings on stderr differ from report.json's")
+            if residual_problems and not lines:
+                problems.append("residuals above the limit without a warning")
         if leftovers:
             problems.append("staging directory left behind")
         if rc is None:
@@ -417,7 +428,7 @@ def main():
             verdict = "refused: " + err.strip()[13:].replace("'" + path + "'", "").lstrip(": ")[:100]
         if name in KNOWN_FAILURES:
             clean = rc == 1 or (rc == 0 and problems and not leftovers and
-                                all("residual" in q for q in problems))
+                                all(" residual " in q and "without" not in q for q in problems))
             if verdict.startswith("FAILED") and clean:
                 verdict = "known failure (%s): %s" % (KNOWN_FAILURES[name], verdict[8:120])
             elif not verdict.startswith("FAILED"):

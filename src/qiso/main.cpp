@@ -11,6 +11,8 @@
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/bounding_box.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <iostream>
 #include <new>
 #include <thread>
@@ -130,17 +132,23 @@ int run(const Options& options)
   p.report["stages_run"] = stages_run;
   p.report["seconds"]["total"] = total.seconds();
   p.report["peak_memory_mib"]["total"] = peak_memory_mib();
+  for(const std::string& w : p.warnings) p.report["warnings"].push_back(w);
   out.write("report.json", [&](std::ostream& os) { os << p.report.dump(); });
   out.commit();
+  for(const std::string& w : p.warnings) std::cerr << "qiso: warning: " << w << '\n';
   return 0;
 }
 
-// CHOLMOD's supernodal factorizations run in the BLAS, whose own threads --threads bounds
-// too when the BLAS is OpenBLAS (looked up at run time: any BLAS may be the system's).
+// CHOLMOD's supernodal factorizations run in the BLAS. OpenBLAS's threads wait for work
+// by spinning: on a busy machine that made the S-isothermic stage of a 1000-quad mesh 25
+// times slower (60 s instead of 2.5 s), for at most 1 s gained on a 400k-triangle layout
+// when idle. So qiso runs the BLAS on one thread, or on --threads N, unless
+// OPENBLAS_NUM_THREADS says otherwise (looked up at run time: any BLAS may be the system's).
 void limit_blas_threads(int threads)
 {
+  if(threads <= 0 && std::getenv("OPENBLAS_NUM_THREADS")) return;
   using Set_threads = void (*)(int);
-  if(void* f = ::dlsym(RTLD_DEFAULT, "openblas_set_num_threads")) reinterpret_cast<Set_threads>(f)(threads);
+  if(void* f = ::dlsym(RTLD_DEFAULT, "openblas_set_num_threads")) reinterpret_cast<Set_threads>(f)(std::max(threads, 1));
 }
 
 } // namespace
@@ -175,7 +183,7 @@ int main(int argc, char** argv)
     threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                     std::size_t(options.threads));
 #endif
-  if(options.threads > 0) limit_blas_threads(options.threads);
+  limit_blas_threads(options.threads);
   try
   {
     return run(options);

@@ -77,7 +77,8 @@ inline const char* usage_text()
          "  --quads N             approximate number of quads (instead of --spacing)\n"
          "  --border B            border panels: straight (default; chords between the grid\n"
          "                        lines' crossings) or exact (following every boundary vertex)\n"
-         "  --threads N           worker threads (default: all cores)\n"
+         "  --threads N           worker threads (default: all cores, and one for the BLAS\n"
+         "                        unless OPENBLAS_NUM_THREADS is set)\n"
          "  --quiet               no progress on stderr\n"
          "  -h, --help            this text\n"
          "  --version             the version\n";

@@ -73,6 +73,7 @@ struct Pipeline
   std::vector<CGAL::Quasiisothermic_layout::Cone<Mesh::Vertex_index>> cones; // layout stage
   Mesh quads;                                                // remesh stage
   Mesh s_isothermic;                                         // optimize stage
+  std::vector<std::string> warnings; // printed on stderr after a run that succeeded
 };
 
 /// The number of a mesh vertex in qiso's outputs (cones.txt, report.json): its vertex in the

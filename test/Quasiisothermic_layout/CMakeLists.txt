@@ -22,7 +22,9 @@ if(QISO_BUILD_TESTS)
       QISO_EXECUTABLE="$<TARGET_FILE:qiso>"
       QISO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_dependencies(${name} qiso)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 1800)
+    # OpenBLAS's spinning threads slow the small factorizations of the tests badly when
+    # ctest runs two tests at once.
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 1800 ENVIRONMENT OPENBLAS_NUM_THREADS=1)
   endfunction()
 
   qiso_add_test(test_reference_surfaces test_reference_surfaces.cpp)
