@@ -117,15 +117,15 @@ inline void run_optimize_stage(Pipeline& p, Output_files& out)
   j["seconds"] = report.seconds;
   write_optimize_figures(p, out, report, incircles);
 
-  // A quad mesh far from a curvature-line net cannot become S-isothermic near the input:
-  // say so, since the files alone do not show it.
+  // A quad mesh far from a curvature-line net cannot become S-isothermic near the input
+  // (on CGAL's scanned meshes, for instance): say so, since the files alone do not show it.
   const double worst = std::max({report.after.planarity.max, report.after.incircle.max, report.after.touch.max});
   if(!report.optimization.converged && (worst > 1e-4 || report.max_distance_after > 0.05))
   {
     char text[320];
     std::snprintf(text, sizeof text,
-                  "the S-isothermic optimisation stopped (%s) with inner-quad residuals up to %.1e and the mesh up "
-                  "to %.2g bounding-box diagonals off the input: the quad mesh is far from a curvature-line net",
+                  "the S-isothermic optimisation stopped (%s) with inner-quad residuals up to %.1e, the mesh up to "
+                  "%.2g bounding-box diagonals off the input: it found no S-isothermic mesh near the surface",
                   report.optimization.stop_reason.c_str(), worst, report.max_distance_after);
     p.warnings.push_back(text);
   }
