@@ -976,7 +976,62 @@ TEST(Stage, WritesTheMeshIncirclesAndReport)
                          "seconds", "incircles"})
     EXPECT_NE(s->find(key), nullptr) << key;
   EXPECT_GE(s->find("energy_history")->size(), 2u);
+  // A curvature-line grid becomes S-isothermic near the input: nothing to warn about.
+  EXPECT_TRUE(p.warnings.empty());
   fs::remove_all(directory);
+}
+
+TEST(Stage, WarnsWhenNoSIsothermicMeshIsFoundNearTheInput)
+{
+  // The Enneper grid crumpled by random displacements of a fraction of its edge length. At
+  // 0.3 the optimisation still finds an S-isothermic mesh near the surface and says
+  // nothing; at 0.6 it stops unconverged, far off, with large residuals, and the stage
+  // warns with what it measured.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> uniform(-1, 1);
+  for(const double amplitude : {0.3, 0.6})
+  {
+    SCOPED_TRACE("amplitude " + std::to_string(amplitude));
+    qiso::Pipeline p;
+    p.input.mesh = reference_triangle_mesh("enneper", 1500);
+    p.quads = Quad_grids::isothermic_chart_grid("enneper", 300);
+    double length = 0;
+    for(auto e : p.quads.edges())
+      length += std::sqrt(CGAL::squared_distance(p.quads.point(p.quads.source(p.quads.halfedge(e))),
+                                                 p.quads.point(p.quads.target(p.quads.halfedge(e)))));
+    length /= double(p.quads.number_of_edges());
+    for(auto v : p.quads.vertices())
+      p.quads.point(v) = p.quads.point(v) + amplitude * length * Kernel::Vector_3(uniform(rng), uniform(rng), uniform(rng));
+    const std::filesystem::path directory =
+      std::filesystem::temp_directory_path() / ("qiso-test-s-isothermic-warn-" + std::to_string(::getpid()));
+    {
+      qiso::Output_files out(directory);
+      qiso::run_optimize_stage(p, out);
+    }
+    std::filesystem::remove_all(directory);
+    const qiso::Json& s = *p.report.find("s_isothermic");
+    const bool converged = s.find("converged")->dump().find("true") != std::string::npos;
+    const qiso::Json& after = *s.find("residuals_after");
+    double worst = 0;
+    for(const char* term : {"planarity", "incircle", "touch"})
+      worst = std::max(worst, after.find(term)->find("max")->number());
+    const double distance = s.find("max_distance_to_input")->number();
+    if(amplitude < 0.5)
+    {
+      EXPECT_TRUE(converged) << "after " << s.find("iterations")->dump() << " iterations";
+      EXPECT_TRUE(p.warnings.empty());
+      continue;
+    }
+    EXPECT_FALSE(converged);
+    EXPECT_TRUE(worst > 1e-4 || distance > 0.05) << worst << ' ' << distance;
+    ASSERT_EQ(p.warnings.size(), 1u);
+    const std::string& w = p.warnings.front();
+    char residual[32];
+    std::snprintf(residual, sizeof residual, "up to %.1e,", worst);
+    EXPECT_NE(w.find("the S-isothermic optimisation stopped (maximum iterations)"), std::string::npos) << w;
+    EXPECT_NE(w.find(residual), std::string::npos) << w;
+    EXPECT_NE(w.find("no S-isothermic mesh near the surface"), std::string::npos) << w;
+  }
 }
 
 TEST(Stage, RefusesAMissingQuadMesh)
