@@ -40,9 +40,8 @@ ACCEPTED_REFUSALS = ("zero-area", "too few for")
 KNOWN_FAILURES = {
     "blob.off": "the seamless rounding leaves inconsistent integer translations",
     "cylinder_locally_refined.off": "degenerate triangles at the boundary need boundary flips (doubled mesh)",
-    "lion-head.off": "the quad mesh of 17 cones is far from a curvature-line net: the S-isothermic optimisation stops at 60 iterations, residuals 2e-2, 1.1 diagonals off the surface (qiso warns)",
-    "mushroom.off": "the S-isothermic residuals stop at 2e-3, 0.3 diagonals off the surface (qiso warns)",
-    "three_peaks.off": "the quad mesh is far from a curvature-line net: the S-isothermic optimisation stops at 60 iterations, residuals 1e-2, 0.8 diagonals off the surface (qiso warns)",
+    "lion-head.off": "the quad mesh of 17 cones is far from a curvature-line net: the S-isothermic optimisation stops at 60 iterations, residuals 1e-2, 1.5 diagonals off the surface (qiso warns)",
+    "three_peaks.off": "the quad mesh of 15 cones is far from a curvature-line net: the S-isothermic optimisation stops at 60 iterations, residuals 5e-4, 1.1 diagonals off the surface (qiso warns)",
 }
 
 

@@ -88,7 +88,10 @@ int main(int argc, char** argv)
   std::cout << "quad mesh: " << extraction.faces << " faces, " << 100 * extraction.quad_fraction() << "% quads\n";
 
   // 5. S-isothermic optimisation: planar quads with touching incircles, close to the input.
-  const QL::S_isothermic_report report = QL::optimize_s_isothermic(quads, mesh);
+  //    The border faces are cells trimmed by the boundary: they are only made planar.
+  QL::S_isothermic_options s_isothermic;
+  s_isothermic.incircle_faces = QL::Incircle_faces::inner;
+  const QL::S_isothermic_report report = QL::optimize_s_isothermic(quads, mesh, s_isothermic);
   const auto incircles = QL::compute_incircles(quads);
   const double residual = std::max({report.after.planarity.max, report.after.incircle.max, report.after.touch.max});
   std::cout << "S-isothermic: " << report.optimization.iterations << " iterations ("

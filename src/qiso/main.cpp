@@ -85,6 +85,7 @@ void record_options(Pipeline& p)
   else
     j["spacing"] = o.spacing > 0 ? Json(o.spacing) : Json("default");
   j["border"] = o.border;
+  j["incircles"] = o.incircles;
   j["threads"] = o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()));
 }
 

@@ -49,6 +49,7 @@ struct Options
   double spacing = 0;           // grid spacing in mean edge lengths; 0: default
   long quads = 0;               // approximate face count; 0: use spacing
   std::string border = "straight"; // straight | exact: how the remesh closes the border cells
+  std::string incircles = "inner"; // inner | all: the faces the S-isothermic optimisation gives touching incircles
   int threads = 0;              // 0: all cores
   bool quiet = false;
   bool help = false;
@@ -60,7 +61,7 @@ inline const char* usage_text()
   return "usage: qiso [INPUT] [-o OUTDIR] [--stage curvature|layout|remesh|optimize]\n"
          "            [--curvature auto|jet|normal-cycle] [--radius R] [--cones auto|none|FILE]\n"
          "            [--cone-placement umbilic|vertex] [--spacing H | --quads N]\n"
-         "            [--border straight|exact] [--threads N] [--quiet]\n"
+         "            [--border straight|exact] [--incircles inner|all] [--threads N] [--quiet]\n"
          "\n"
          "Curvature-aligned quad layout and S-isothermic optimisation of a triangulated disk.\n"
          "INPUT is an OFF, OBJ or PLY mesh; without it qiso runs on its bundled roof mesh.\n"
@@ -77,6 +78,8 @@ inline const char* usage_text()
          "  --quads N             approximate number of quads (instead of --spacing)\n"
          "  --border B            border panels: straight (default; chords between the grid\n"
          "                        lines' crossings) or exact (following every boundary vertex)\n"
+         "  --incircles F         faces with touching incircles: inner (default; the border\n"
+         "                        panels are only made planar) or all\n"
          "  --threads N           worker threads (default: all cores, and one for the BLAS\n"
          "                        unless OPENBLAS_NUM_THREADS is set)\n"
          "  --quiet               no progress on stderr\n"
@@ -153,6 +156,12 @@ inline Options parse_options(const std::vector<std::string>& args)
       o.border = value();
       if(o.border != "straight" && o.border != "exact")
         throw Usage_error("unknown border panels '" + o.border + "' (straight or exact)");
+    }
+    else if(a == "--incircles")
+    {
+      o.incircles = value();
+      if(o.incircles != "inner" && o.incircles != "all")
+        throw Usage_error("unknown incircle faces '" + o.incircles + "' (inner or all)");
     }
     else if(a == "--threads") o.threads = int(internal::parse_positive_integer(a, value()));
     else if(a == "--quiet" || a == "-q") o.quiet = true;

@@ -80,6 +80,7 @@ inline void run_optimize_stage(Pipeline& p, Output_files& out)
   p.s_isothermic.collect_garbage();
 
   QL::S_isothermic_options options;
+  options.incircle_faces = p.options.incircles == "all" ? QL::Incircle_faces::all : QL::Incircle_faces::inner;
   const QL::S_isothermic_report report = QL::optimize_s_isothermic(p.s_isothermic, p.input.mesh, options);
   const auto incircles = QL::compute_incircles(p.s_isothermic, options.incircle_tolerance);
 

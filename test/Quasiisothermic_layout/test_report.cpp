@@ -652,4 +652,47 @@ TEST(Progress, ShownOnATerminalAndSilencedByQuiet)
   fs::remove_all(dir);
 }
 
+// ---------------------------------------------------------------------------------------
+// The S-isothermic meshes of the bundled meshes.
+
+TEST(SIsothermicPipeline, BundledMeshesBecomeSIsothermicNearTheSurface)
+{
+  // qiso with its defaults on the bundled meshes: planar quads with touching incircles on
+  // every inner quad, near the input (isothermic Enneper within 0.2% of the diagonal, the
+  // quadrics within 1%, the roof, which follows no curvature lines, within 2%), without a
+  // warning. Asking incircles of the border panels too moves the Enneper mesh farther.
+  const fs::path dir = fresh_directory("bundled");
+  for(const auto& [name, bound] : std::vector<std::pair<std::string, double>>{
+        {"enneper", 0.002}, {"paraboloid", 0.01}, {"ellipsoid", 0.01}, {"roof", 0.02}})
+  {
+    SCOPED_TRACE(name);
+    const std::string mesh = std::string(QISO_SOURCE_DIR) + "/examples/Quasiisothermic_layout/data/" + name + ".off";
+    ASSERT_EQ(run_qiso(quoted(mesh) + " -o " + quoted((dir / name).string()) + " --quiet", dir / "stderr.txt"), 0)
+      << slurp(dir / "stderr.txt");
+    EXPECT_EQ(slurp(dir / "stderr.txt"), "") << "no warning";
+    const Json r = Json_reader(slurp(dir / name / "report.json")).parse();
+    EXPECT_EQ(r.at("warnings"), nullptr);
+    for(const char* term : {"planarity", "incircle", "touch"})
+    {
+      EXPECT_LE(r.num(std::string("s_isothermic.residuals_after.") + term + ".max"), 1e-6) << term;
+      EXPECT_GT(r.num(std::string("s_isothermic.residuals_after.") + term + ".count"), 500) << term;
+    }
+    const double distance = r.num("s_isothermic.max_distance_to_input");
+    EXPECT_LE(distance, bound);
+    std::printf("%s: inner-quad residuals %.1e %.1e %.1e after %g iterations, %.2g%% of the diagonal off the input\n",
+                name.c_str(), r.num("s_isothermic.residuals_after.planarity.max"),
+                r.num("s_isothermic.residuals_after.incircle.max"), r.num("s_isothermic.residuals_after.touch.max"),
+                r.num("s_isothermic.iterations"), 100 * distance);
+    if(name != "enneper") continue;
+    ASSERT_EQ(run_qiso(quoted(mesh) + " -o " + quoted((dir / "all").string()) + " --quiet --incircles all",
+                       dir / "stderr.txt"),
+              0);
+    const Json all = Json_reader(slurp(dir / "all" / "report.json")).parse();
+    EXPECT_EQ(all.at("options.incircles")->string, "all");
+    EXPECT_GT(all.num("s_isothermic.max_distance_to_input"), 5 * distance);
+    EXPECT_GT(all.num("s_isothermic.incircles"), r.num("s_isothermic.incircles")) << "the border quads have incircles";
+  }
+  fs::remove_all(dir);
+}
+
 } // namespace

@@ -317,18 +317,21 @@ struct Log_cosh_energy
 };
 
 // Rosenbrock's function as residuals: 10 (x1 - x0^2), 1 - x0.
+// Rosenbrock's valley, as residuals (steepness * (x1 - x0^2), 1 - x0): the larger the
+// steepness, the narrower the curved valley to the minimum at (1, 1).
 struct Rosenbrock_energy
 {
   using Category = QL::Least_squares_energy_tag;
+  double steepness = 10;
   std::size_t number_of_residuals() const { return 2; }
   void evaluate(const Eigen::VectorXd& x, Eigen::Ref<Eigen::VectorXd> r, QL::Jacobian_triplets* J) const
   {
-    r[0] = 10 * (x[1] - x[0] * x[0]);
+    r[0] = steepness * (x[1] - x[0] * x[0]);
     r[1] = 1 - x[0];
     if(J)
     {
-      J->add(0, 0, -20 * x[0]);
-      J->add(0, 1, 10);
+      J->add(0, 0, -2 * steepness * x[0]);
+      J->add(0, 1, steepness);
       J->add(1, 0, -1);
     }
   }
@@ -640,6 +643,34 @@ TEST(Optimizer, LevenbergMarquardtOnAUserEnergy)
   EXPECT_LE((y - Eigen::Vector2d(1, 1)).norm(), 1e-10);
 }
 
+TEST(Optimizer, GeodesicAccelerationFollowsACurvedValley)
+{
+  // In a narrow curved valley Gauss-Newton steps run off the curve and get damped short;
+  // the geodesic acceleration bends them along it. Both reach the minimum; the accelerated
+  // iteration in fewer steps, on every steepness.
+  for(const double steepness : {10.0, 100.0, 1000.0})
+  {
+    SCOPED_TRACE(steepness);
+    QL::Energy_sum sum;
+    sum.add(Rosenbrock_energy{steepness}, 1.0, QL::Term_role::soft, "rosenbrock");
+    int iterations[2] = {0, 0};
+    for(const bool accelerate : {false, true})
+    {
+      QL::Least_squares_optimizer_options options;
+      options.geodesic_acceleration = accelerate;
+      options.max_iterations = 1000;
+      Eigen::VectorXd x(2);
+      x << -1.2, 1.0;
+      const auto report = QL::Least_squares_optimizer<>(options)(sum, x);
+      EXPECT_LE((x - Eigen::Vector2d(1, 1)).norm(), 1e-8) << (accelerate ? "accelerated" : "plain");
+      iterations[accelerate] = report.iterations;
+    }
+    std::printf("Rosenbrock steepness %g: %d iterations plain, %d accelerated\n", steepness, iterations[0],
+                iterations[1]);
+    EXPECT_LT(iterations[1], iterations[0]);
+  }
+}
+
 TEST(Optimizer, ConstraintsToRoundOffWithADecayingSoftTerm)
 {
   // Constraint x0 + x1 + x2 = 1, soft pull towards (2, 3, 4): the soft weight decays and
@@ -759,8 +790,7 @@ TEST(SIsothermic, QuadricPatches)
 TEST(SIsothermic, RoofLattice)
 {
   // Lattices of the roof's height field, which follow no curvature lines: the axis-aligned
-  // one ends 1.2% of the diagonal from the input, one rotated by 0.4 rad about 2% (for
-  // every choice of weights tried: the grid, not the steering, decides).
+  // one ends 1.2% of the diagonal from the input, one rotated by 0.4 rad 1.9%.
   const Mesh reference = reference_triangle_mesh("roof");
   for(double angle : {0.0, 0.4})
   {
@@ -768,7 +798,7 @@ TEST(SIsothermic, RoofLattice)
     Mesh m = Quad_grids::graph_lattice("roof", 1000, angle);
     const QL::S_isothermic_report r = QL::optimize_s_isothermic(m, reference);
     std::printf("roof lattice at %.1f rad: %s\n", angle, describe(r).c_str());
-    expect_s_isothermic(m, r, angle == 0.0 ? 0.02 : 0.025);
+    expect_s_isothermic(m, r, 0.02);
   }
 }
 
@@ -909,6 +939,9 @@ TEST(Stage, WritesTheMeshIncirclesAndReport)
   qiso::Pipeline p;
   p.input.mesh = reference_triangle_mesh("enneper", 1500);
   p.quads = Quad_grids::isothermic_chart_grid("enneper", 300);
+  // The border quads of this grid are whole cells, not cells trimmed by the boundary as in
+  // a quad mesh of the remesh stage: every face gets an incircle.
+  p.options.incircles = "all";
   const fs::path directory = fs::temp_directory_path() / ("qiso-test-s-isothermic-" + std::to_string(::getpid()));
   {
     qiso::Output_files out(directory);

@@ -68,6 +68,14 @@ struct Least_squares_optimizer_options
   int variable_block_size = 1;
   /// Levenberg–Marquardt: the largest number of rejected trial steps in one iteration.
   int max_rejected_steps = 30;
+  /// Levenberg–Marquardt: add the geodesic acceleration (Transtrum and Sethna) to every
+  /// step, a second-order correction from a directional second difference of the residuals
+  /// and one more solve with the same factorization. It keeps the steps long in the narrow
+  /// curved valleys where a plain Gauss–Newton model crawls.
+  bool geodesic_acceleration = true;
+  /// Levenberg–Marquardt: a step is rejected when its acceleration is longer than this
+  /// fraction of twice its velocity (both in the Marquardt scaling).
+  double max_acceleration_ratio = 0.75;
   /// L-BFGS: the number of correction pairs kept.
   int lbfgs_memory = 10;
   /// L-BFGS: a typical magnitude of the variables' changes (a length for vertex
@@ -254,7 +262,12 @@ Matrix to_solver_matrix(const Eigen::SparseMatrix<double>& A)
 /// updates \f$\mu\f$ by Nielsen's rule. The Jacobian pattern is the same at every iteration,
 /// so a solver traits class that keeps its symbolic analysis (the default) orders the
 /// matrix once. Each iteration costs one evaluation with Jacobian and one numeric
-/// factorization, plus one of each per rejected trial step.
+/// factorization, plus one of each per rejected trial step; with
+/// `Least_squares_optimizer_options::geodesic_acceleration` every trial step also costs an
+/// evaluation of the residuals alone and a back-substitution, and its acceleration
+/// \f$a\f$, from \f$(J^TWJ + \mu D)\,a = -J^TW r''_\delta\f$ with \f$r''_\delta\f$ the second
+/// difference of the residuals along the step \f$\delta\f$, makes the step
+/// \f$\delta + a/2\f$.
 ///
 /// Otherwise (or on request) it runs L-BFGS with an Armijo backtracking line search on
 /// \f$E\f$, taking the gradient of least-squares terms as \f$2J^Tr\f$.
@@ -306,6 +319,9 @@ public:
   }
 
 private:
+  Eigen::VectorXd probe_residuals_;    // at the point of the second difference
+  std::vector<double> probe_energies_; // its term energies (unused)
+
   // Residuals, term energies and Jacobian at x (a trial point is evaluated with its
   // Jacobian: it is accepted far more often than not).
   void evaluate(const Energy_sum& sum, const Eigen::VectorXd& x, internal::Sum_state& s, Report& report)
@@ -412,7 +428,29 @@ private:
           break;
         }
         const double predicted = (Jw * delta).squaredNorm() + 2 * mu * delta.dot(D.cwiseProduct(delta));
-        const Eigen::VectorXd x_trial = x + delta;
+        Eigen::VectorXd x_trial = x + delta;
+        if(options_.geodesic_acceleration)
+        {
+          // The second directional derivative of the residuals along delta, by a finite
+          // difference at a tenth of the step, and the acceleration a it asks for.
+          constexpr double h = 0.1;
+          sum.evaluate(x + h * delta, probe_residuals_, probe_energies_, nullptr, nullptr);
+          ++report.evaluations;
+          const Eigen::VectorXd second =
+            (2 / h) * ((probe_residuals_ - state.residuals) / h - state.jacobian * delta);
+          rhs.eigen_object() = -(Jt * w.cwiseProduct(second));
+          Vector acceleration(static_cast<std::size_t>(n));
+          if(!solver_.linear_solver(rhs, acceleration) || !acceleration.eigen_object().allFinite() ||
+             2 * acceleration.eigen_object().cwiseProduct(sqrt_D).norm() >
+               options_.max_acceleration_ratio * delta.cwiseProduct(sqrt_D).norm())
+          {
+            mu *= nu;
+            nu *= 2;
+            ++report.rejected_steps;
+            continue;
+          }
+          x_trial += 0.5 * acceleration.eigen_object();
+        }
         evaluate(sum, x_trial, trial, report);
         const double actual = state.energy - trial.energy;
         const double ratio = actual / predicted;

@@ -64,7 +64,31 @@ std::size_t face_size(typename boost::graph_traits<PolygonMesh>::face_descriptor
   return n;
 }
 
+/// Whether a face has an edge on the border of the mesh.
+template <class PolygonMesh>
+bool has_border_edge(typename boost::graph_traits<PolygonMesh>::face_descriptor f, const PolygonMesh& pm)
+{
+  for(auto h : halfedges_around_face(halfedge(f, pm), pm))
+    if(is_border(opposite(h, pm), pm)) return true;
+  return false;
+}
+
 } // namespace internal
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
+/// The faces that `Incircle_energy` and `Touching_incircles_energy` ask for incircles.
+enum class Incircle_faces
+{
+  /// Every face: every quad has an incircle, and those of any two neighbouring triangles
+  /// or quads touch.
+  all,
+  /// The faces with no border edge only. The faces at the border of a quad mesh cut out of
+  /// a layout are the cells trimmed by the boundary: their shape is the boundary's, not
+  /// the grid's, and asking incircles of them pulls the whole mesh off the surface. They
+  /// are left to the planarity term.
+  inner
+};
 
 /// \ingroup PkgQuasiisothermicLayoutRef
 ///
@@ -162,7 +186,8 @@ private:
 /// Incircles of the quads, paper eq. (8): one residual per quad, the Pitot defect
 /// \f$(l_{01} + l_{23} - l_{12} - l_{30})\f$ over the mean edge length. A convex planar quad
 /// has an incircle exactly when it vanishes. Triangles always have an incircle; larger
-/// polygons are not asked to have one.
+/// polygons are not asked to have one, nor, with `Incircle_faces::inner`, the quads with
+/// a border edge.
 ///
 /// The variables are those of `Planarity_energy`.
 ///
@@ -175,12 +200,15 @@ public:
 
   /// \param pm a model of `FaceListGraph`; only its combinatorics is read
   /// \param np optional `vertex_index_map`
+  /// \param which the quads that are asked for an incircle
   template <class PolygonMesh, class NamedParameters = parameters::Default_named_parameters>
-  explicit Incircle_energy(const PolygonMesh& pm, const NamedParameters& np = parameters::default_values())
+  explicit Incircle_energy(const PolygonMesh& pm, const NamedParameters& np = parameters::default_values(),
+                           Incircle_faces which = Incircle_faces::all)
   {
     const auto vim = CGAL::get_initialized_vertex_index_map(pm, np);
     for(auto f : faces(pm))
     {
+      if(which == Incircle_faces::inner && internal::has_border_edge(f, pm)) continue;
       const std::vector<std::size_t> v = internal::face_vertex_indices(f, pm, vim);
       if(v.size() == 4) quads_.push_back({v[0], v[1], v[2], v[3]});
     }
@@ -205,7 +233,7 @@ private:
 /// \ingroup PkgQuasiisothermicLayoutRef
 ///
 /// Touching incircles, paper eq. (9): one residual per interior edge whose two faces are
-/// triangles or quads. In a tangential polygon the tangent length at a corner of angle
+/// triangles or quads (with `Incircle_faces::inner`, with no border edge). In a tangential polygon the tangent length at a corner of angle
 /// \f$\beta\f$ is \f$r\cot(\beta/2)\f$, so the incircle touches edge \f$ij\f$ at the fraction
 /// \f$\cot(\beta^i/2)/(\cot(\beta^i/2)+\cot(\beta^j/2))\f$ of it from \f$i\f$; the residual is
 /// the distance between the touching points of the two faces, over the mean edge length
@@ -223,8 +251,10 @@ public:
 
   /// \param pm a model of `FaceListGraph` and `EdgeListGraph`; only its combinatorics is read
   /// \param np optional `vertex_index_map`
+  /// \param which the faces whose incircles are asked to touch
   template <class PolygonMesh, class NamedParameters = parameters::Default_named_parameters>
-  explicit Touching_incircles_energy(const PolygonMesh& pm, const NamedParameters& np = parameters::default_values())
+  explicit Touching_incircles_energy(const PolygonMesh& pm, const NamedParameters& np = parameters::default_values(),
+                                     Incircle_faces which = Incircle_faces::all)
   {
     const auto vim = CGAL::get_initialized_vertex_index_map(pm, np);
     for(auto e : edges(pm))
@@ -234,6 +264,9 @@ public:
       const std::size_t left_size = internal::face_size(face(h, pm), pm);
       const std::size_t right_size = internal::face_size(face(o, pm), pm);
       if(left_size > 4 || right_size > 4) continue;
+      if(which == Incircle_faces::inner &&
+         (internal::has_border_edge(face(h, pm), pm) || internal::has_border_edge(face(o, pm), pm)))
+        continue;
       // Left face (a, i, j, b) along h = (i -> j); right face (c, j, i, d) along o.
       const std::size_t i = std::size_t(get(vim, source(h, pm))), j = std::size_t(get(vim, target(h, pm)));
       const std::size_t a = std::size_t(get(vim, source(prev(h, pm), pm)));

@@ -51,7 +51,7 @@ struct S_isothermic_residuals
 {
   /// \name On inner quads
   /// Quads with no border edge; touch on the edges of inner quads whose other face is a
-  /// triangle or a quad.
+  /// triangle or a quad with no border edge either.
   /// @{
   Residual_statistics planarity; ///< planarity of the inner quads
   Residual_statistics incircle;  ///< incircle (Pitot) defect of the inner quads
@@ -174,7 +174,10 @@ S_isothermic_residuals measure_s_isothermic_residuals(const PolygonMesh& pm,
                                position(source(prev(o, pm), pm)), position(target(next(o, pm), pm))};
     const double t = internal::touching_point_distance(p, left == 3, right == 3);
     all_touch.add(t);
-    if(internal::is_inner_quad(face(h, pm), pm) || internal::is_inner_quad(face(o, pm), pm)) touch.add(t);
+    const auto f = face(h, pm), g = face(o, pm);
+    if((internal::is_inner_quad(f, pm) || internal::is_inner_quad(g, pm)) && !internal::has_border_edge(f, pm) &&
+       !internal::has_border_edge(g, pm))
+      touch.add(t);
   }
   result.planarity = planarity.statistics();
   result.incircle = incircle.statistics();
@@ -206,6 +209,12 @@ struct S_isothermic_options
   /// The weight of the optional fairness term (`Fairness_energy`); 0 leaves it out. It
   /// decays with the closeness term.
   double fairness_weight = 0;
+  /// The faces asked for touching incircles: all of them by default. For a quad mesh cut
+  /// out of a layout (`extract_quad_mesh()`), whose border faces are the cells trimmed by
+  /// the boundary, `Incircle_faces::inner` leaves those to planarity: measured on the
+  /// bundled meshes through `qiso` (whose default it is), the result then stays 0.03 to
+  /// 0.8% of the bounding-box diagonal off the input instead of 0.9 to 1.5%.
+  Incircle_faces incircle_faces = Incircle_faces::all;
   /// How `Planarity_energy` measures a quad.
   Planarity_measure planarity_measure = Planarity_measure::diagonal_distance;
   /// Border vertices within this many local edge lengths of the input's border follow it.
@@ -357,8 +366,10 @@ S_isothermic_report optimize_s_isothermic(PolygonMesh& pm, const TriangleMesh& r
   Energy_sum sum;
   sum.add(Planarity_energy(pm, options.planarity_measure, np_positions), options.planarity_weight,
           Term_role::constraint, "planarity");
-  sum.add(Incircle_energy(pm, np_positions), options.incircle_weight, Term_role::constraint, "incircle");
-  sum.add(Touching_incircles_energy(pm, np_positions), options.touch_weight, Term_role::constraint, "touch");
+  sum.add(Incircle_energy(pm, np_positions, options.incircle_faces), options.incircle_weight, Term_role::constraint,
+          "incircle");
+  sum.add(Touching_incircles_energy(pm, np_positions, options.incircle_faces), options.touch_weight,
+          Term_role::constraint, "touch");
   sum.add(closeness, options.closeness_weight, Term_role::soft, "closeness");
   if(options.displacement_weight > 0)
     sum.add(Displacement_energy(pm, np_positions), options.displacement_weight, Term_role::soft, "displacement");

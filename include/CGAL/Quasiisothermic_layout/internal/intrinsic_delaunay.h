@@ -185,21 +185,36 @@ struct Intrinsic_triangulation
     log_length[e] = new_log_length;
   }
 
-  /// The wedge of corner (f, k): walking around its vertex across the edge of the halfedge
-  /// into it, the first fixed edge met, or -1 when there is none (one wedge).
-  int wedge_key(int f, int k) const
+  /// The wedge of every corner (f, k), at index `3 f + k`: walking around its vertex across
+  /// the edge of the halfedge into it, the first fixed edge met, or -1 when there is none
+  /// (one wedge). One walk per wedge: the corners a walk passes share its key.
+  std::vector<int> wedge_keys() const
   {
-    int h = 3 * f + k;
-    const int start = h;
-    for(std::size_t steps = 0; steps <= 3 * number_of_faces(); ++steps)
+    constexpr int unknown = std::numeric_limits<int>::min();
+    std::vector<int> key(3 * number_of_faces(), unknown), path;
+    for(int start = 0; start < int(key.size()); ++start)
     {
-      const int e = edge_of(h);
-      if(fixed[e]) return e;
-      const int o = twin(h);
-      h = 3 * face_of(o) + (position_of(o) + 2) % 3;
-      if(h == start) return -1;
+      if(key[std::size_t(start)] != unknown) continue;
+      path.clear();
+      int h = start, found = unknown;
+      for(std::size_t steps = 0; found == unknown; ++steps)
+      {
+        if(steps > key.size()) throw std::logic_error("the star of a vertex of the intrinsic triangulation is not a fan");
+        path.push_back(h);
+        const int e = edge_of(h);
+        if(fixed[e])
+        {
+          found = e;
+          break;
+        }
+        const int o = twin(h);
+        h = 3 * face_of(o) + (position_of(o) + 2) % 3;
+        if(h == start) found = -1;
+        else if(key[std::size_t(h)] != unknown) found = key[std::size_t(h)];
+      }
+      for(int c : path) key[std::size_t(c)] = found;
     }
-    throw std::logic_error("the star of a vertex of the intrinsic triangulation is not a fan");
+    return key;
   }
 
 private:
@@ -451,10 +466,11 @@ inline double corners_by_wedge(const Intrinsic_triangulation& input, const Intri
   std::vector<std::array<double, 2>> first_position(static_cast<std::size_t>(vertices));
   std::map<std::pair<int, int>, std::array<double, 2>> further;
   double disagreement = 0;
+  const std::vector<int> tri_keys = tri.wedge_keys();
   for(std::size_t f = 0; f < tri.number_of_faces(); ++f)
     for(int k = 0; k < 3; ++k)
     {
-      const int v = tri.corner_vertex[f][k], key = tri.wedge_key(int(f), k);
+      const int v = tri.corner_vertex[f][k], key = tri_keys[3 * f + std::size_t(k)];
       const std::array<double, 2>& p = corner[f][k];
       const std::array<double, 2>* known = nullptr;
       if(first_key[std::size_t(v)] == no_wedge)
@@ -472,10 +488,11 @@ inline double corners_by_wedge(const Intrinsic_triangulation& input, const Intri
       if(known) disagreement = std::max(disagreement, std::hypot((*known)[0] - p[0], (*known)[1] - p[1]));
     }
   input_corner.assign(input.number_of_faces(), {});
+  const std::vector<int> input_keys = &input == &tri ? tri_keys : input.wedge_keys();
   for(std::size_t f = 0; f < input.number_of_faces(); ++f)
     for(int k = 0; k < 3; ++k)
     {
-      const int v = input.corner_vertex[f][k], key = input.wedge_key(int(f), k);
+      const int v = input.corner_vertex[f][k], key = input_keys[3 * f + std::size_t(k)];
       if(v < vertices && first_key[std::size_t(v)] == key)
       {
         input_corner[f][k] = first_position[std::size_t(v)];
