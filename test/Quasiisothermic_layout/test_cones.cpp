@@ -736,6 +736,36 @@ TEST(SeamlessLayout, TransitionsConesAndBoundaryOnTheReferenceSurfaces)
   }
 }
 
+TEST(SeamlessLayout, ConeOnTheFirstVertex)
+{
+  // The paraboloid with its vertices renumbered so that the vertex nearest to an umbilic,
+  // where a cone goes, is vertex 0. The gauge of the correction (one wedge held in place)
+  // must not be that cone's: it could then reach its half-integer point only by the
+  // translation of the whole layout, which the other cone needs as well, and the grid
+  // would stay discontinuous across the cut.
+  Reference_mesh ref = make_reference_mesh("paraboloid", 3000);
+  ASSERT_FALSE(ref.umbilics.empty());
+  std::size_t nearest = 0;
+  for(std::size_t i = 0; i < ref.parameters.size(); ++i)
+    if((ref.parameters[i] - ref.umbilics[0].st).norm() < (ref.parameters[nearest] - ref.umbilics[0].st).norm())
+      nearest = i;
+  std::swap(ref.points[0], ref.points[nearest]);
+  std::swap(ref.parameters[0], ref.parameters[nearest]);
+  std::swap(ref.frames[0], ref.frames[nearest]);
+  for(auto& t : ref.triangles)
+    for(int& v : t) v = v == 0 ? int(nearest) : v == int(nearest) ? 0 : v;
+  Field_mesh m(ref);
+  auto uv = m.mesh.add_property_map<Mesh::Halfedge_index, Kernel::Point_2>("h:uv").first;
+  auto seam = m.mesh.add_property_map<edge_descriptor, bool>("e:seam", false).first;
+  const Layout_result r = seamless_layout(m, uv, seam, 0, true);
+  ASSERT_EQ(r.cones.size(), 2u);
+  ASSERT_TRUE(r.cones[0].vertex == vertex_descriptor(0) || r.cones[1].vertex == vertex_descriptor(0))
+    << "the test needs a cone on vertex 0";
+  EXPECT_LE(r.seamless.max_seam_defect, 1e-6);
+  EXPECT_LE(largest_transition_defect(m.mesh, uv, seam), 1e-6);
+  EXPECT_LE(r.seamless.max_cone_offset, 1e-6);
+}
+
 TEST(ConePlacement, InsertedVerticesLieOnTheSurfaceAtTheExactUmbilics)
 {
   for(const std::string name : {"paraboloid", "ellipsoid", "roof"})

@@ -447,10 +447,19 @@ make_seamless(const TriangleMesh& tm, HalfedgeUVMap uv, EdgeSeamMap seam,
 
   // Reduced unknowns, in blocks of two coordinates: the transitions and the gauge are
   // substituted. Around every vertex a walk over its crossings expresses each wedge by the
-  // first wedge of the vertex and the translations of the crossings walked (the very first
-  // wedge stays where it is: the gauge). A translation first met where the crossings around a
+  // first wedge of the vertex and the translations of the crossings walked (one wedge stays
+  // where it is: the gauge). A translation first met where the crossings around a
   // vertex close up (at a cone or a branching of the cut graph) is defined by that crossing;
   // a crossing that closes up with its translation known already stays a linear row.
+  // The gauge is a vertex off the cut graph: a cone held there could reach its half-integer
+  // point only by the free translation of the whole layout, which the other cones need too.
+  std::size_t gauge = 0;
+  for(std::size_t w = 0; w < nw; ++w)
+    if(cut_edges_at[cut.wedge_vertex[w]].empty() && cone_curvature.count(cut.wedge_vertex[w]) == 0)
+    {
+      gauge = w;
+      break;
+    }
   std::vector<internal::Affine_point> wedge_point(nw);
   std::vector<internal::Affine_point> translation_point(static_cast<std::size_t>(chains));
   int blocks = 0;
@@ -494,7 +503,8 @@ make_seamless(const TriangleMesh& tm, HalfedgeUVMap uv, EdgeSeamMap seam,
       pending.clear();
       while(next_crossing < order.size() && std::size_t(crossings[order[next_crossing]].first) < end)
         pending.push_back(order[next_crossing++]);
-      wedge_point[begin] = begin == 0 ? internal::Affine_point::fixed(old[0]) : internal::Affine_point::variable(blocks++);
+      wedge_point[begin] =
+        begin == gauge ? internal::Affine_point::fixed(old[gauge]) : internal::Affine_point::variable(blocks++);
       known[begin] = 1;
       while(!pending.empty())
       {
