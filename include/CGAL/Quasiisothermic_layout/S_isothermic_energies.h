@@ -233,8 +233,9 @@ private:
 /// \ingroup PkgQuasiisothermicLayoutRef
 ///
 /// Touching incircles, paper eq. (9): one residual per interior edge whose two faces are
-/// triangles or quads (with `Incircle_faces::inner`, with no border edge). In a tangential polygon the tangent length at a corner of angle
-/// \f$\beta\f$ is \f$r\cot(\beta/2)\f$, so the incircle touches edge \f$ij\f$ at the fraction
+/// triangles or quads (with `Incircle_faces::inner`, with no border edge). In a tangential
+/// polygon the tangent length at a corner of angle \f$\beta\f$ is \f$r\cot(\beta/2)\f$, so
+/// the incircle touches edge \f$ij\f$ at the fraction
 /// \f$\cot(\beta^i/2)/(\cot(\beta^i/2)+\cot(\beta^j/2))\f$ of it from \f$i\f$; the residual is
 /// the distance between the touching points of the two faces, over the mean edge length
 /// of the two faces. It vanishes exactly when eq. (9) does, and it stays well scaled where
