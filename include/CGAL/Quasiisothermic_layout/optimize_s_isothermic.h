@@ -105,13 +105,7 @@ double mean_edge_length(const PolygonMesh& pm, const VertexPointMap& vpm)
 template <class PolygonMesh>
 bool is_inner_quad(typename boost::graph_traits<PolygonMesh>::face_descriptor f, const PolygonMesh& pm)
 {
-  std::size_t n = 0;
-  for(auto h : halfedges_around_face(halfedge(f, pm), pm))
-  {
-    if(is_border(opposite(h, pm), pm)) return false;
-    ++n;
-  }
-  return n == 4;
+  return face_size(f, pm) == 4 && !has_border_edge(f, pm);
 }
 
 } // namespace internal
@@ -174,9 +168,8 @@ S_isothermic_residuals measure_s_isothermic_residuals(const PolygonMesh& pm,
                                position(source(prev(o, pm), pm)), position(target(next(o, pm), pm))};
     const double t = internal::touching_point_distance(p, left == 3, right == 3);
     all_touch.add(t);
-    const auto f = face(h, pm), g = face(o, pm);
-    if((internal::is_inner_quad(f, pm) || internal::is_inner_quad(g, pm)) && !internal::has_border_edge(f, pm) &&
-       !internal::has_border_edge(g, pm))
+    if((left == 4 || right == 4) && !internal::has_border_edge(face(h, pm), pm) &&
+       !internal::has_border_edge(face(o, pm), pm))
       touch.add(t);
   }
   result.planarity = planarity.statistics();
