@@ -253,6 +253,7 @@ inline void prescan_off(std::istream& in, const std::string& name, std::size_t b
   };
   std::string line;
   std::vector<double> entries;
+  std::istringstream ss; // one stream for all lines: constructing one per line costs more than the parsing
   // CGAL converts the first three color entries to bytes unchecked: as they are when all
   // three are integers, else times 255.
   auto check_color_range = [&](std::size_t first, std::size_t count, const char* what, std::size_t index) {
@@ -272,7 +273,8 @@ inline void prescan_off(std::istream& in, const std::string& name, std::size_t b
     if(!std::getline(in, line)) return false;
     const std::size_t hash = line.find('#');
     if(hash != std::string::npos) line.erase(hash);
-    std::istringstream ss(line);
+    ss.clear();
+    ss.str(line);
     entries.clear();
     double d;
     while(ss >> CGAL::IO::iformat(d)) entries.push_back(d);
@@ -567,10 +569,12 @@ inline std::vector<std::size_t> prescan_obj(std::istream& in, const std::string&
   std::vector<std::size_t> face_sizes;
   std::size_t vertices = 0, line_number = 0;
   std::string line, keyword, token;
+  std::istringstream ss;
   while(std::getline(in, line))
   {
     ++line_number;
-    std::istringstream ss(line);
+    ss.clear();
+    ss.str(line);
     if(!(ss >> keyword)) continue;
     if(keyword[0] == '#') continue;
     if(keyword == "v")
@@ -894,19 +898,29 @@ inline Input_mesh parse_input_mesh(const std::string& content, const std::string
 
     // Vertices: the faces around a vertex must form one fan. The corners at v link its
     // neighbours (previous and next corner vertex); one fan = one connected link.
-    std::vector<std::vector<std::pair<std::size_t, std::size_t>>> links(mesh_points.size());
+    // The links, compressed by vertex: the corners at v are link[link_start[v] .. link_start[v + 1]).
+    std::vector<std::size_t> link_start(mesh_points.size() + 1, 0);
     for(const Polygon& poly : soup)
-      for(std::size_t k = 0; k < poly.size(); ++k)
-        links[poly[k]].emplace_back(poly[(k + poly.size() - 1) % poly.size()], poly[(k + 1) % poly.size()]);
+      for(std::size_t v : poly) ++link_start[v + 1];
+    for(std::size_t v = 0; v < mesh_points.size(); ++v) link_start[v + 1] += link_start[v];
+    std::vector<std::pair<std::size_t, std::size_t>> link(link_start.back());
+    {
+      std::vector<std::size_t> fill(link_start.begin(), link_start.end() - 1);
+      for(const Polygon& poly : soup)
+        for(std::size_t k = 0; k < poly.size(); ++k)
+          link[fill[poly[k]]++] = {poly[(k + poly.size() - 1) % poly.size()], poly[(k + 1) % poly.size()]};
+    }
     internal::Union_find uf;
     std::vector<std::size_t> neighbours;
     for(std::size_t v = 0; v < mesh_points.size(); ++v)
     {
+      const auto corners_begin = link.begin() + std::ptrdiff_t(link_start[v]);
+      const auto corners_end = link.begin() + std::ptrdiff_t(link_start[v + 1]);
       neighbours.clear();
-      for(const auto& [p, n] : links[v])
+      for(auto c = corners_begin; c != corners_end; ++c)
       {
-        neighbours.push_back(p);
-        neighbours.push_back(n);
+        neighbours.push_back(c->first);
+        neighbours.push_back(c->second);
       }
       std::sort(neighbours.begin(), neighbours.end());
       neighbours.erase(std::unique(neighbours.begin(), neighbours.end()), neighbours.end());
@@ -916,8 +930,8 @@ inline Input_mesh parse_input_mesh(const std::string& content, const std::string
       auto local = [&](std::size_t w) {
         return std::size_t(std::lower_bound(neighbours.begin(), neighbours.end(), w) - neighbours.begin());
       };
-      for(const auto& [p, n] : links[v])
-        if(uf.unite(local(p), local(n))) --fans;
+      for(auto c = corners_begin; c != corners_end; ++c)
+        if(uf.unite(local(c->first), local(c->second))) --fans;
       if(fans > 1)
         throw Input_error(at + ": vertex " + file_vertex(v) + " is non-manifold (its faces form " +
                           std::to_string(fans) + " fans that meet only at the vertex)");

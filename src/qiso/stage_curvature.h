@@ -9,11 +9,11 @@
 #define QISO_STAGE_CURVATURE_H
 
 #include "pipeline.h"
+#include "text_output.h"
 
 #include <CGAL/Quasiisothermic_layout/curvature_line_angles.h>
 #include <CGAL/Quasiisothermic_layout/principal_curvatures.h>
 
-#include <charconv>
 #include <cmath>
 #include <ostream>
 #include <stdexcept>
@@ -37,35 +37,20 @@ inline void write_curvature_ply(std::ostream& os, const Input_mesh& input,
                                 const Mesh::Property_map<Mesh::Vertex_index, double>& kmin,
                                 const Mesh::Property_map<Mesh::Vertex_index, Kernel::Vector_3>& dmax)
 {
-  os << "ply\nformat ascii 1.0\ncomment qiso principal curvatures; dmax: unit direction of maximal curvature\n"
-     << "element vertex " << input.file_vertices << '\n';
+  Text_writer out(os);
+  out << "ply\nformat ascii 1.0\ncomment qiso principal curvatures; dmax: unit direction of maximal curvature\n"
+      << "element vertex " << input.file_vertices << '\n';
   for(const char* name : {"x", "y", "z", "kmax", "kmin", "dmax_x", "dmax_y", "dmax_z"})
-    os << "property double " << name << '\n';
-  os << "end_header\n";
-  // The shortest text that reads back as the same double (std::to_chars), in blocks: a
-  // stream's formatting costs several times more on meshes of a million vertices.
-  std::string block;
-  block.reserve(1 << 16);
-  char number[32];
-  auto append = [&](double x, char separator) {
-    const std::to_chars_result r = std::to_chars(number, number + sizeof number, x);
-    block.append(number, r.ptr);
-    block += separator;
-  };
+    out << "property double " << name << '\n';
+  out << "end_header\n";
   for(std::size_t i = 0; i < input.file_vertices; ++i) // in file order; merged duplicates repeat their vertex
   {
     const Mesh::Vertex_index v = input.vertex_of_file_vertex(i);
     const Point_3& p = input.mesh.point(v);
     const Kernel::Vector_3& d = dmax[v];
-    for(double x : {p.x(), p.y(), p.z(), kmax[v], kmin[v], d.x(), d.y()}) append(x, ' ');
-    append(d.z(), '\n');
-    if(block.size() > (1 << 16) - 256)
-    {
-      os.write(block.data(), std::streamsize(block.size()));
-      block.clear();
-    }
+    out << p.x() << ' ' << p.y() << ' ' << p.z() << ' ' << kmax[v] << ' ' << kmin[v] << ' ' << d.x() << ' ' << d.y()
+        << ' ' << d.z() << '\n';
   }
-  os.write(block.data(), std::streamsize(block.size()));
 }
 
 } // namespace internal

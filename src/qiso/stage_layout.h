@@ -13,13 +13,13 @@
 #include "figures.h"
 #include "pipeline.h"
 #include "stage_cones.h"
+#include "text_output.h"
 
 #include <CGAL/Quasiisothermic_layout/Quasiisothermic_parameterization.h>
 #include <CGAL/Quasiisothermic_layout/modulus.h>
 
 #include <cctype>
 #include <fstream>
-#include <iomanip>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -100,23 +100,23 @@ inline std::vector<Layout_cone> read_cone_file(const std::string& path, const In
 template <class UVMap>
 void write_layout_obj(std::ostream& os, const Mesh& mesh, UVMap uv)
 {
-  os << "# qiso layout: per-corner texture coordinates in grid units (grid lines at integers)\n";
-  os << std::setprecision(17);
+  Text_writer out(os);
+  out << "# qiso layout: per-corner texture coordinates in grid units (grid lines at integers)\n";
   for(auto v : mesh.vertices())
   {
     const auto& p = mesh.point(v);
-    os << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+    out << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
   }
   for(auto f : mesh.faces())
     for(auto h : CGAL::halfedges_around_face(mesh.halfedge(f), mesh))
-      os << "vt " << uv[h].x() << ' ' << uv[h].y() << '\n';
+      out << "vt " << uv[h].x() << ' ' << uv[h].y() << '\n';
   std::size_t corner = 1;
   for(auto f : mesh.faces())
   {
-    os << 'f';
+    out << 'f';
     for(auto h : CGAL::halfedges_around_face(mesh.halfedge(f), mesh))
-      os << ' ' << (std::size_t(mesh.target(h)) + 1) << '/' << corner++;
-    os << '\n';
+      out << ' ' << (std::size_t(mesh.target(h)) + 1) << '/' << corner++;
+    out << '\n';
   }
 }
 

@@ -10,13 +10,13 @@
 
 #include "figures.h"
 #include "pipeline.h"
+#include "text_output.h"
 
 #include <CGAL/Quasiisothermic_layout/incircles.h>
 #include <CGAL/Quasiisothermic_layout/optimize_s_isothermic.h>
 
 #include <algorithm>
 #include <cstdio>
-#include <iomanip>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -50,23 +50,6 @@ inline Json s_isothermic_residuals_json(const CGAL::Quasiisothermic_layout::S_is
   return j;
 }
 
-inline void write_polygon_obj(const Mesh& m, std::ostream& os)
-{
-  os << std::setprecision(17);
-  os << "# S-isothermic mesh written by qiso\n";
-  for(auto v : m.vertices())
-  {
-    const Point_3& p = m.point(v);
-    os << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
-  }
-  for(auto f : m.faces())
-  {
-    os << 'f';
-    for(auto v : vertices_around_face(m.halfedge(f), m)) os << ' ' << (std::size_t(v) + 1);
-    os << '\n';
-  }
-}
-
 } // namespace internal
 
 /// Runs the S-isothermic optimisation on p.quads with p.input.mesh as the reference
@@ -84,12 +67,14 @@ inline void run_optimize_stage(Pipeline& p, Output_files& out)
   const QL::S_isothermic_report report = QL::optimize_s_isothermic(p.s_isothermic, p.input.mesh, options);
   const auto incircles = QL::compute_incircles(p.s_isothermic, options.incircle_tolerance);
 
-  out.write("s_isothermic.obj", [&](std::ostream& os) { internal::write_polygon_obj(p.s_isothermic, os); });
+  out.write("s_isothermic.obj",
+            [&](std::ostream& os) { write_polygon_mesh_obj(os, p.s_isothermic, "S-isothermic mesh written by qiso"); });
   out.write("incircles.csv", [&](std::ostream& os) {
-    os << std::setprecision(17) << "face,cx,cy,cz,nx,ny,nz,r\n";
+    Text_writer csv(os);
+    csv << "face,cx,cy,cz,nx,ny,nz,r\n";
     for(const auto& [f, c] : incircles)
-      os << std::size_t(f) << ',' << c.center.x() << ',' << c.center.y() << ',' << c.center.z() << ','
-         << c.normal.x() << ',' << c.normal.y() << ',' << c.normal.z() << ',' << c.radius << '\n';
+      csv << std::size_t(f) << ',' << c.center.x() << ',' << c.center.y() << ',' << c.center.z() << ',' << c.normal.x()
+          << ',' << c.normal.y() << ',' << c.normal.z() << ',' << c.radius << '\n';
   });
 
   Json& j = p.report["s_isothermic"];

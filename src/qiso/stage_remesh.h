@@ -14,6 +14,7 @@
 #define QISO_STAGE_REMESH_H
 
 #include "pipeline.h"
+#include "text_output.h"
 
 #include <CGAL/Quasiisothermic_layout/extract_quad_mesh.h>
 
@@ -26,27 +27,6 @@
 #include <vector>
 
 namespace qiso {
-
-/// The mesh as OBJ: vertices, then faces (1-based, counterclockwise).
-inline void write_polygon_mesh_obj(std::ostream& os, const Mesh& mesh)
-{
-  os.precision(17);
-  os << "# quad mesh along the integer grid lines of the layout (qiso)\n";
-  std::vector<std::size_t> index(mesh.number_of_vertices() + mesh.number_of_removed_vertices());
-  std::size_t next = 1;
-  for(Mesh::Vertex_index v : mesh.vertices())
-  {
-    const Point_3& p = mesh.point(v);
-    os << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
-    index[std::size_t(v)] = next++;
-  }
-  for(Mesh::Face_index f : mesh.faces())
-  {
-    os << 'f';
-    for(Mesh::Vertex_index v : vertices_around_face(mesh.halfedge(f), mesh)) os << ' ' << index[std::size_t(v)];
-    os << '\n';
-  }
-}
 
 inline void run_remesh_stage(Pipeline& p, Output_files& out)
 {
@@ -157,7 +137,7 @@ inline void run_remesh_stage(Pipeline& p, Output_files& out)
   spacing["in_mean_input_edge_lengths"] = p.mean_edge_length > 0 ? mean_quad_edge / p.mean_edge_length : 0.0;
   r["seconds"] = report.seconds;
 
-  out.write("quads.obj", [&](std::ostream& os) { write_polygon_mesh_obj(os, p.quads); });
+  out.write("quads.obj", [&](std::ostream& os) { write_polygon_mesh_obj(os, p.quads, "quad mesh along the integer grid lines of the layout (qiso)"); });
 }
 
 } // namespace qiso

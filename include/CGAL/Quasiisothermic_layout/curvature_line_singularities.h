@@ -13,10 +13,12 @@
 #include <CGAL/boost/graph/named_params_helper.h>
 
 #include <Eigen/Dense>
-#include <Eigen/IterativeLinearSolvers>
-#include <Eigen/Sparse>
 
 #include <boost/graph/graph_traits.hpp>
+
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/parallel_for.h>
+#endif
 
 #include <algorithm>
 #include <array>
@@ -170,68 +172,126 @@ std::vector<std::complex<double>> face_traceless_curvature(const Face_connection
   return q;
 }
 
+/// Calls `body(i, sums)` for every i in [0, n) and returns the sums it accumulated. The
+/// indices go in fixed chunks, in parallel with TBB when it is available; each chunk has its
+/// own sums, added in chunk order, so the result does not depend on the threads.
+template <class Body>
+std::array<double, 2> chunked_sums(std::size_t n, const Body& body)
+{
+  constexpr std::size_t chunk = 8192;
+  const std::size_t chunks = (n + chunk - 1) / chunk;
+  std::vector<std::array<double, 2>> partial(chunks, std::array<double, 2>{0.0, 0.0});
+  auto run = [&](std::size_t k) {
+    for(std::size_t i = k * chunk, end = std::min(n, i + chunk); i < end; ++i) body(i, partial[k]);
+  };
+#ifdef CGAL_LINKED_WITH_TBB
+  if(chunks > 1)
+    tbb::parallel_for(std::size_t(0), chunks, run);
+  else
+#endif
+    for(std::size_t k = 0; k < chunks; ++k) run(k);
+  std::array<double, 2> total{0.0, 0.0};
+  for(const auto& s : partial)
+  {
+    total[0] += s[0];
+    total[1] += s[1];
+  }
+  return total;
+}
+
 /// Minimises the connection Dirichlet energy plus area-weighted fidelity to q (see
-/// Curvature_line_singularity_parameters::smoothing_length) by conjugate gradients on the
-/// real 2F x 2F system.
+/// Curvature_line_singularity_parameters::smoothing_length): the Hermitian system
+/// \f$(D - W) z = b\f$ with one row per face and at most three neighbours per row, solved by
+/// conjugate gradients with the diagonal as preconditioner. The rows are kept as fixed-size
+/// arrays rather than a sparse matrix: no assembly, and a product that reads each face once.
+/// Stops when \f$\|b - Az\| \le\f$ `tolerance` \f$\|b\|\f$.
 template <class TriangleMesh>
 std::vector<std::complex<double>> smooth_line_field(const Face_connection<TriangleMesh>& c,
                                                     const std::vector<std::complex<double>>& q, double length,
                                                     double tolerance, std::size_t max_iterations,
                                                     std::size_t& iterations, double& residual)
 {
+  using Complex = std::complex<double>;
   iterations = 0;
   residual = 0;
   if(!(length > 0)) return q;
   const std::size_t nf = c.face_handles.size();
   const double fidelity = 1.0 / (length * length);
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(12 * c.edge_handles.size() + 2 * nf);
+  // Row f: diagonal[f] z_f + sum_k coefficient[3f + k] z_neighbour[3f + k].
   std::vector<double> diagonal(nf, 0.0);
+  std::vector<int> neighbour(3 * nf, -1);
+  std::vector<Complex> coefficient(3 * nf, Complex(0, 0));
+  std::vector<unsigned char> slots(nf, 0);
   for(std::size_t f = 0; f < nf; ++f) diagonal[f] = fidelity * c.face_area[f];
   for(std::size_t e = 0; e < c.edge_handles.size(); ++e)
   {
     const int f = c.edge_face[e][0], g = c.edge_face[e][1];
     if(f < 0 || g < 0 || !(c.edge_dual_length[e] > 0)) continue;
+    if(slots[std::size_t(f)] == 3 || slots[std::size_t(g)] == 3)
+      throw std::invalid_argument("smooth_line_field: a face with more than three neighbours");
     const double w = c.edge_length[e] / c.edge_dual_length[e];
-    diagonal[f] += w;
-    diagonal[g] += w;
-    // w |z_g - r z_f|^2 with r = exp(2 i transport): block (g, f) = -w R, (f, g) = -w R^T.
-    const double cs = std::cos(2 * c.edge_transport[e]), sn = std::sin(2 * c.edge_transport[e]);
-    const double R[2][2] = {{cs, -sn}, {sn, cs}};
-    for(int i = 0; i < 2; ++i)
-      for(int j = 0; j < 2; ++j)
-      {
-        triplets.emplace_back(2 * g + i, 2 * f + j, -w * R[i][j]);
-        triplets.emplace_back(2 * f + j, 2 * g + i, -w * R[i][j]);
-      }
+    diagonal[std::size_t(f)] += w;
+    diagonal[std::size_t(g)] += w;
+    // w |z_g - r z_f|^2 with r = exp(2 i transport): entry (g, f) = -w r, (f, g) = -w conj(r).
+    const Complex r = std::polar(1.0, 2 * c.edge_transport[e]);
+    const std::size_t in_g = 3 * std::size_t(g) + slots[std::size_t(g)]++;
+    const std::size_t in_f = 3 * std::size_t(f) + slots[std::size_t(f)]++;
+    neighbour[in_g] = f;
+    coefficient[in_g] = -w * r;
+    neighbour[in_f] = g;
+    coefficient[in_f] = -w * std::conj(r);
   }
-  for(std::size_t f = 0; f < nf; ++f)
+  slots = std::vector<unsigned char>();
+  auto row_product = [&](const std::vector<Complex>& x, std::size_t f) {
+    Complex sum = diagonal[f] * x[f];
+    for(std::size_t k = 3 * f; k < 3 * f + 3; ++k)
+      if(neighbour[k] >= 0) sum += coefficient[k] * x[std::size_t(neighbour[k])];
+    return sum;
+  };
+  auto precondition = [&](std::size_t f, const Complex& x) { return diagonal[f] > 0 ? x / diagonal[f] : x; };
+  auto re_dot = [](const Complex& x, const Complex& y) { return x.real() * y.real() + x.imag() * y.imag(); };
+
+  // The iteration in three fused passes over the faces; s = D^-1 r is never stored.
+  std::vector<Complex> z = q, r(nf), p(nf), Ap(nf);
+  std::array<double, 2> sums = chunked_sums(nf, [&](std::size_t f, std::array<double, 2>& sum) {
+    r[f] = fidelity * c.face_area[f] * q[f] - row_product(z, f);
+    sum[0] += std::norm(fidelity * c.face_area[f] * q[f]);
+    sum[1] += std::norm(r[f]);
+  });
+  const double b_norm2 = sums[0];
+  const double threshold = tolerance * tolerance * b_norm2;
+  double r_norm2 = sums[1];
+  if(r_norm2 > threshold && b_norm2 > 0)
   {
-    triplets.emplace_back(2 * f, 2 * f, diagonal[f]);
-    triplets.emplace_back(2 * f + 1, 2 * f + 1, diagonal[f]);
+    double rs = chunked_sums(nf, [&](std::size_t f, std::array<double, 2>& sum) {
+      p[f] = precondition(f, r[f]);
+      sum[0] += re_dot(r[f], p[f]);
+    })[0];
+    while(iterations < max_iterations)
+    {
+      const double pAp = chunked_sums(nf, [&](std::size_t f, std::array<double, 2>& sum) {
+        Ap[f] = row_product(p, f);
+        sum[0] += re_dot(p[f], Ap[f]);
+      })[0];
+      const double alpha = rs / pAp;
+      sums = chunked_sums(nf, [&](std::size_t f, std::array<double, 2>& sum) {
+        z[f] += alpha * p[f];
+        r[f] -= alpha * Ap[f];
+        sum[0] += std::norm(r[f]);
+        sum[1] += re_dot(r[f], precondition(f, r[f]));
+      });
+      ++iterations;
+      r_norm2 = sums[0];
+      if(!(r_norm2 > threshold)) break;
+      const double beta = sums[1] / rs;
+      rs = sums[1];
+      chunked_sums(nf, [&](std::size_t f, std::array<double, 2>&) { p[f] = precondition(f, r[f]) + beta * p[f]; });
+    }
   }
-  Eigen::SparseMatrix<double> A(2 * nf, 2 * nf);
-  A.setFromTriplets(triplets.begin(), triplets.end());
-  Eigen::VectorXd b(2 * nf), x0(2 * nf);
-  for(std::size_t f = 0; f < nf; ++f)
-  {
-    b[2 * f] = fidelity * c.face_area[f] * q[f].real();
-    b[2 * f + 1] = fidelity * c.face_area[f] * q[f].imag();
-    x0[2 * f] = q[f].real();
-    x0[2 * f + 1] = q[f].imag();
-  }
-  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg;
-  cg.setTolerance(tolerance);
-  cg.setMaxIterations(Eigen::Index(max_iterations));
-  cg.compute(A);
-  const Eigen::VectorXd x = cg.solveWithGuess(b, x0);
-  iterations = std::size_t(cg.iterations());
-  residual = cg.error();
-  if(cg.info() != Eigen::Success && !(residual < 1e3 * tolerance))
+  residual = b_norm2 > 0 ? std::sqrt(r_norm2 / b_norm2) : 0;
+  if(!(residual <= tolerance) && !(residual < 1e3 * tolerance))
     throw std::runtime_error("the smoothing of the curvature line field did not converge (relative residual " +
                              std::to_string(residual) + " after " + std::to_string(iterations) + " iterations)");
-  std::vector<std::complex<double>> z(nf);
-  for(std::size_t f = 0; f < nf; ++f) z[f] = {x[2 * f], x[2 * f + 1]};
   return z;
 }
 
