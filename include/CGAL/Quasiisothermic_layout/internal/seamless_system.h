@@ -355,8 +355,10 @@ private:
     Eigen::MatrixXd z = Eigen::MatrixXd::Zero(size_, k);
     Eigen::MatrixXd lambda = Eigen::MatrixXd::Zero(C_.rows(), k);
     Eigen::MatrixXd r(size_, k), s(C_.rows(), k);
-    // Per residual (stationarity, feasibility): its round-off and its last value.
-    const double round_off[2] = {1e-14, 2e-16};
+    // Per residual (stationarity, feasibility): its round-off and its last value. (On a
+    // 400k-triangle roof one step leaves 2e-12 and 1e-9, the next 9e-13 and 3e-15; a third
+    // would only take the rows from 3e-15 to 1e-16, at the cost of a pass over the factor.)
+    const double round_off[2] = {1e-14, 1e-14};
     double previous[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
     residual = 1;
     for(int step = 0; step < 20; ++step)
