@@ -872,19 +872,25 @@ inline Input_mesh parse_input_mesh(const std::string& content, const std::string
       std::size_t a, b, polygon;
       bool forward;
     };
-    std::vector<Edge_use> uses;
-    std::size_t corners = 0;
-    for(const Polygon& poly : soup) corners += poly.size();
-    uses.reserve(corners);
-    for(std::size_t f = 0; f < soup.size(); ++f)
-      for(std::size_t k = 0; k < soup[f].size(); ++k)
-      {
-        const std::size_t a = soup[f][k], b = soup[f][(k + 1) % soup[f].size()];
-        uses.push_back({std::min(a, b), std::max(a, b), f, a < b});
-      }
-    std::sort(uses.begin(), uses.end(), [](const Edge_use& x, const Edge_use& y) {
-      return std::tie(x.a, x.b, x.polygon) < std::tie(y.a, y.b, y.polygon);
-    });
+    // Sorted by (a, b, polygon): bucketed by a (in polygon order), then each small bucket
+    // sorted by b; a sort of all the uses at once costs several times more.
+    std::vector<std::size_t> bucket_start(mesh_points.size() + 1, 0);
+    for(const Polygon& poly : soup)
+      for(std::size_t k = 0; k < poly.size(); ++k) ++bucket_start[std::min(poly[k], poly[(k + 1) % poly.size()]) + 1];
+    for(std::size_t v = 0; v < mesh_points.size(); ++v) bucket_start[v + 1] += bucket_start[v];
+    std::vector<Edge_use> uses(bucket_start.back());
+    {
+      std::vector<std::size_t> fill(bucket_start.begin(), bucket_start.end() - 1);
+      for(std::size_t f = 0; f < soup.size(); ++f)
+        for(std::size_t k = 0; k < soup[f].size(); ++k)
+        {
+          const std::size_t a = soup[f][k], b = soup[f][(k + 1) % soup[f].size()];
+          uses[fill[std::min(a, b)]++] = {std::min(a, b), std::max(a, b), f, a < b};
+        }
+    }
+    for(std::size_t v = 0; v < mesh_points.size(); ++v)
+      std::sort(uses.begin() + std::ptrdiff_t(bucket_start[v]), uses.begin() + std::ptrdiff_t(bucket_start[v + 1]),
+                [](const Edge_use& x, const Edge_use& y) { return std::tie(x.b, x.polygon) < std::tie(y.b, y.polygon); });
     for(std::size_t i = 0; i < uses.size();)
     {
       std::size_t j = i;
