@@ -39,7 +39,6 @@ ACCEPTED_REFUSALS = ("zero-area", "too few for")
 # that it can be taken off the list.
 KNOWN_FAILURES = {
     "blob.off": "138 vertices, 94 faces: the S-isothermic optimisation stops at 60 iterations, residuals 2e-4, 0.6 diagonals off the surface (qiso warns)",
-    "cylinder_locally_refined.off": "degenerate triangles at the boundary need boundary flips (doubled mesh)",
     "lion-head.off": "the quad mesh of 17 cones is far from a curvature-line net: the S-isothermic optimisation stops at 60 iterations, residuals 1e-2, 1.5 diagonals off the surface (qiso warns)",
     "three_peaks.off": "the quad mesh of 15 cones is far from a curvature-line net: the S-isothermic optimisation stops at 60 iterations, residuals 5e-4, 1.1 diagonals off the surface (qiso warns)",
 }

@@ -47,6 +47,15 @@ Mesh::Property_map<Key, Value> required_map(const Mesh& mesh, const std::string&
   return map;
 }
 
+/// "e:alpha" of the edges numbered from `old_edges` on, from the vertex directions.
+inline void set_alpha_of_new_edges(Mesh& mesh, const Mesh::Property_map<Mesh::Vertex_index, Kernel::Vector_3>& dmax,
+                                   Mesh::Property_map<Mesh::Edge_index, double>& alpha, std::size_t old_edges)
+{
+  std::vector<double> all(mesh.number_of_edges(), 0.0);
+  CGAL::Quasiisothermic_layout::compute_curvature_line_angles(mesh, dmax, CGAL::make_property_map(all));
+  for(std::size_t e = old_edges; e < mesh.number_of_edges(); ++e) alpha[Mesh::Edge_index(Mesh::size_type(e))] = all[e];
+}
+
 /// Curvature data at the vertices that place_cones_at_umbilics() inserted, interpolated
 /// from the corners of their triangles ("v:kmax", "v:kmin" affinely; "v:dmax" as a line, on
 /// doubled angles in the triangle's plane; "v:dmin" = dmax x n when present), and "e:alpha"
@@ -87,9 +96,7 @@ void interpolate_curvature_to_inserted_vertices(Mesh& mesh, const std::vector<In
       d[i.vertex] = CGAL::cross_product(dmax[i.vertex], n);
     }
   }
-  std::vector<double> all(mesh.number_of_edges(), 0.0);
-  CGAL::Quasiisothermic_layout::compute_curvature_line_angles(mesh, dmax, CGAL::make_property_map(all));
-  for(std::size_t e = old_edges; e < mesh.number_of_edges(); ++e) alpha[Mesh::Edge_index(Mesh::size_type(e))] = all[e];
+  set_alpha_of_new_edges(mesh, dmax, alpha, old_edges);
 }
 
 } // namespace internal

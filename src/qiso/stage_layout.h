@@ -42,6 +42,65 @@ inline bool is_integer_token(const std::string& t, bool allow_sign)
   return true;
 }
 
+/// Splits, at its midpoint, every boundary edge whose triangle is nearly flat across it (the
+/// angle opposite the edge above `max_opposite_angle`), until none is left or after a few
+/// rounds. Such a triangle cannot keep the boundary angles the layout prescribes: its
+/// boundary edge may not flip, and the conformal map degenerates it. The split leaves the
+/// surface as it is. The curvature maps of the new vertex are the means of the edge's ends
+/// (the directions as lines: a sliver's plane says nothing of the tangent plane), and
+/// "e:alpha" of the new edges follows from them. Returns the number of splits.
+inline std::size_t split_boundary_slivers(Mesh& mesh, double max_opposite_angle)
+{
+  const std::string who = "the boundary sliver split";
+  auto kmax = required_map<Mesh::Vertex_index, double>(mesh, "v:kmax", who);
+  auto kmin = required_map<Mesh::Vertex_index, double>(mesh, "v:kmin", who);
+  auto dmax = required_map<Mesh::Vertex_index, Kernel::Vector_3>(mesh, "v:dmax", who);
+  const auto [dmin, have_dmin] = mesh.property_map<Mesh::Vertex_index, Kernel::Vector_3>("v:dmin");
+  auto alpha = required_map<Mesh::Edge_index, double>(mesh, "e:alpha", who);
+  auto mean_line = [](const Kernel::Vector_3& x, const Kernel::Vector_3& y) {
+    const Kernel::Vector_3 sum = x + (x * y < 0 ? -y : y);
+    const double length = std::sqrt(sum.squared_length());
+    return length > 0 ? sum / length : x;
+  };
+  const double cos_max = std::cos(max_opposite_angle);
+  std::size_t splits = 0;
+  for(int round = 0; round < 4; ++round)
+  {
+    std::vector<Mesh::Halfedge_index> slivers; // the face side of the boundary edge
+    for(Mesh::Halfedge_index h : mesh.halfedges())
+    {
+      if(mesh.is_border(h) || !mesh.is_border(mesh.opposite(h))) continue;
+      const Point_3 &a = mesh.point(mesh.source(h)), &b = mesh.point(mesh.target(h)),
+                    &c = mesh.point(mesh.target(mesh.next(h)));
+      const Kernel::Vector_3 ca = a - c, cb = b - c;
+      if(ca * cb < cos_max * std::sqrt(ca.squared_length() * cb.squared_length())) slivers.push_back(h);
+    }
+    if(slivers.empty()) break;
+    const std::size_t old_edges = mesh.number_of_edges();
+    for(Mesh::Halfedge_index h : slivers)
+    {
+      const Mesh::Vertex_index a = mesh.source(h), b = mesh.target(h);
+      // split_edge returns the halfedge from a to the new vertex, followed by h; the new
+      // edge joins the new vertex to the corner opposite the boundary edge.
+      const Mesh::Halfedge_index to_new = CGAL::Euler::split_edge(h, mesh);
+      CGAL::Euler::split_face(to_new, mesh.next(h), mesh);
+      const Mesh::Vertex_index v = mesh.target(to_new);
+      mesh.point(v) = CGAL::midpoint(mesh.point(a), mesh.point(b));
+      kmax[v] = 0.5 * (kmax[a] + kmax[b]);
+      kmin[v] = 0.5 * (kmin[a] + kmin[b]);
+      dmax[v] = mean_line(dmax[a], dmax[b]);
+      if(have_dmin)
+      {
+        auto d = dmin;
+        d[v] = mean_line(d[a], d[b]);
+      }
+    }
+    set_alpha_of_new_edges(mesh, dmax, alpha, old_edges);
+    splits += slivers.size();
+  }
+  return splits;
+}
+
 } // namespace internal
 
 /// Reads a cone file: one `vertex_index curvature_over_pi` per line, the index counted in
@@ -141,6 +200,10 @@ inline void run_layout_stage(Pipeline& p, Output_files& out)
     cone_report["source"] = choice;
   }
 
+  // Boundary triangles flatter than 150 degrees across their boundary edge (slivers of CAD
+  // exports and local refinements) are split first; no other mesh has them.
+  const std::size_t sliver_splits = internal::split_boundary_slivers(mesh, 150.0 * CGAL_PI / 180.0);
+
   QL::Parameterization_options options;
   options.spacing_in_mean_edge_lengths = p.options.spacing;
   options.cells = p.options.quads > 0 ? std::size_t(p.options.quads) : 0;
@@ -202,6 +265,7 @@ inline void run_layout_stage(Pipeline& p, Output_files& out)
 
   Json& b = p.report["boundary"];
   b["vertices"] = r.boundary.boundary_vertices;
+  b["split_slivers"] = sliver_splits;
   b["theta_min"] = r.boundary.min_angle;
   b["theta_max"] = r.boundary.max_angle;
   b["theta_mean"] = r.boundary.mean_angle;

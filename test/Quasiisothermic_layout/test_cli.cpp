@@ -972,6 +972,33 @@ TEST_F(Cli, DegenerateCapRepaired)
   EXPECT_EQ(report_integer(report, "triangles"), 514);
 }
 
+TEST_F(Cli, BoundarySliverSplit)
+{
+  // A vertex 1% of the spacing inside a boundary edge's midpoint: the boundary triangle
+  // (a, b, s) has an angle of 177.7 degrees at s. The layout stage splits that boundary edge.
+  if(!stage_available("layout")) GTEST_SKIP() << "no layout stage in this build";
+  const int n = 16;
+  Soup s = grid(n);
+  const long long a = 7, b = 8, d = n + 1 + 7; // (7, 0), (8, 0), (7, 1): the face (a, b, d)
+  const auto at = std::find(s.faces.begin(), s.faces.end(), std::vector<long long>{a, b, d});
+  ASSERT_NE(at, s.faces.end());
+  std::array<double, 3> sliver;
+  for(int k = 0; k < 3; ++k)
+  {
+    const double mid = (s.points[std::size_t(a)][k] + s.points[std::size_t(b)][k]) / 2;
+    sliver[k] = mid + 0.01 * (s.points[std::size_t(d)][k] - mid);
+  }
+  const long long si = (long long)s.points.size();
+  s.points.push_back(sliver);
+  *at = {a, si, d};
+  s.faces.push_back({si, b, d});
+  s.faces.push_back({a, b, si});
+  expect_accepted(file("sliver.off", to_off(s)), "sliver", {"--stage", "layout", "--cones", "none"});
+  const std::string report = slurp(dir / "sliver" / "report.json");
+  EXPECT_EQ(report_integer(report, "split_slivers"), 1);
+  EXPECT_EQ(report_integer(report, "flipped_triangles"), 0);
+}
+
 TEST_F(Cli, ScaleInvariance)
 {
   // The same grid at 1e-6, 1 and 1e6: curvatures scale with 1/s, directions do not change.
