@@ -200,6 +200,10 @@ inline void prescan_off(std::istream& in, const std::string& name, std::size_t b
           if(token.find('n') != std::string::npos) header_numbers = 4;
           continue;
         }
+        // CGAL's header parser reads a binary header's counts unchecked (and doubles one in int
+        // arithmetic): qiso reads ASCII only, so the keyword is refused before it parses.
+        if(token.compare(0, 6, "BINARY") == 0 && (token.size() == 6 || !std::isalnum((unsigned char)token[6])))
+          throw Input_error("'" + name + "' is a binary OFF file; qiso reads ASCII OFF, OBJ or PLY");
         ++numbers;
         const std::size_t sign = (token[0] == '-' || token[0] == '+') ? 1 : 0;
         std::size_t digits = sign;

@@ -822,6 +822,9 @@ TEST_F(Cli, FuzzerFindings)
     // among fractional ones, turned into the byte 5 * 255; the header's third count is on
     // the vertex line.
     {"coff_color_range.off", "COFF\n 1 0\n0 0 0 0 5 1 .55555"},
+    // signed overflow (UBSan) in CGAL's OFF header parser: the keyword BINARY on the line
+    // after OFF, then three big-endian counts read from text, one of them doubled in int.
+    {"off_binary_keyword.off", "OFF\nBINARY\x06UUUUUUU0 0\n1eeeeeeeeee0\n0 1 0\n3 0 1 7\n"},
   };
   for(const auto& [name, content] : findings) expect_refused(file(name, content), {});
 }
