@@ -26,6 +26,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace qiso {
@@ -47,14 +48,33 @@ Mesh::Property_map<Key, Value> required_map(const Mesh& mesh, const std::string&
   return map;
 }
 
-/// "e:alpha" of the edges numbered from `old_edges` on, from the vertex directions.
-inline void set_alpha_of_new_edges(Mesh& mesh, const Mesh::Property_map<Mesh::Vertex_index, Kernel::Vector_3>& dmax,
-                                   Mesh::Property_map<Mesh::Edge_index, double>& alpha, std::size_t old_edges)
+/// The curvature maps of the curvature stage, which vertices inserted later must get too.
+struct Curvature_maps
 {
-  std::vector<double> all(mesh.number_of_edges(), 0.0);
-  CGAL::Quasiisothermic_layout::compute_curvature_line_angles(mesh, dmax, CGAL::make_property_map(all));
-  for(std::size_t e = old_edges; e < mesh.number_of_edges(); ++e) alpha[Mesh::Edge_index(Mesh::size_type(e))] = all[e];
-}
+  Mesh::Property_map<Mesh::Vertex_index, double> kmax, kmin;
+  Mesh::Property_map<Mesh::Vertex_index, Kernel::Vector_3> dmax;
+  Mesh::Property_map<Mesh::Vertex_index, Kernel::Vector_3> dmin; // valid when have_dmin
+  bool have_dmin = false;
+  Mesh::Property_map<Mesh::Edge_index, double> alpha;
+
+  /// The maps of `mesh`; throws naming `who` when one is missing.
+  Curvature_maps(Mesh& mesh, const std::string& who)
+    : kmax(required_map<Mesh::Vertex_index, double>(mesh, "v:kmax", who)),
+      kmin(required_map<Mesh::Vertex_index, double>(mesh, "v:kmin", who)),
+      dmax(required_map<Mesh::Vertex_index, Kernel::Vector_3>(mesh, "v:dmax", who)),
+      alpha(required_map<Mesh::Edge_index, double>(mesh, "e:alpha", who))
+  {
+    std::tie(dmin, have_dmin) = mesh.property_map<Mesh::Vertex_index, Kernel::Vector_3>("v:dmin");
+  }
+
+  /// "e:alpha" of the edges numbered from `old_edges` on, from the vertex directions.
+  void set_alpha_of_new_edges(const Mesh& mesh, std::size_t old_edges)
+  {
+    std::vector<double> all(mesh.number_of_edges(), 0.0);
+    CGAL::Quasiisothermic_layout::compute_curvature_line_angles(mesh, dmax, CGAL::make_property_map(all));
+    for(std::size_t e = old_edges; e < mesh.number_of_edges(); ++e) alpha[Mesh::Edge_index(Mesh::size_type(e))] = all[e];
+  }
+};
 
 /// Curvature data at the vertices that place_cones_at_umbilics() inserted, interpolated
 /// from the corners of their triangles ("v:kmax", "v:kmin" affinely; "v:dmax" as a line, on
@@ -63,12 +83,10 @@ inline void set_alpha_of_new_edges(Mesh& mesh, const Mesh::Property_map<Mesh::Ve
 template <class Inserted>
 void interpolate_curvature_to_inserted_vertices(Mesh& mesh, const std::vector<Inserted>& inserted, std::size_t old_edges)
 {
-  const std::string who = "cone placement";
-  auto kmax = required_map<Mesh::Vertex_index, double>(mesh, "v:kmax", who);
-  auto kmin = required_map<Mesh::Vertex_index, double>(mesh, "v:kmin", who);
-  auto dmax = required_map<Mesh::Vertex_index, Kernel::Vector_3>(mesh, "v:dmax", who);
-  const auto [dmin, have_dmin] = mesh.property_map<Mesh::Vertex_index, Kernel::Vector_3>("v:dmin");
-  auto alpha = required_map<Mesh::Edge_index, double>(mesh, "e:alpha", who);
+  Curvature_maps maps(mesh, "cone placement");
+  auto& kmax = maps.kmax;
+  auto& kmin = maps.kmin;
+  auto& dmax = maps.dmax;
   for(const Inserted& i : inserted)
   {
     const Kernel::Point_3 &a = mesh.point(i.corners[0]), &b = mesh.point(i.corners[1]), &c = mesh.point(i.corners[2]);
@@ -90,13 +108,9 @@ void interpolate_curvature_to_inserted_vertices(Mesh& mesh, const std::vector<In
     kmax[i.vertex] = k1;
     kmin[i.vertex] = k2;
     dmax[i.vertex] = std::cos(angle) * e1 + std::sin(angle) * e2;
-    if(have_dmin)
-    {
-      auto d = dmin;
-      d[i.vertex] = CGAL::cross_product(dmax[i.vertex], n);
-    }
+    if(maps.have_dmin) maps.dmin[i.vertex] = CGAL::cross_product(dmax[i.vertex], n);
   }
-  set_alpha_of_new_edges(mesh, dmax, alpha, old_edges);
+  maps.set_alpha_of_new_edges(mesh, old_edges);
 }
 
 } // namespace internal

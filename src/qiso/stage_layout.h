@@ -51,12 +51,7 @@ inline bool is_integer_token(const std::string& t, bool allow_sign)
 /// "e:alpha" of the new edges follows from them. Returns the number of splits.
 inline std::size_t split_boundary_slivers(Mesh& mesh, double max_opposite_angle)
 {
-  const std::string who = "the boundary sliver split";
-  auto kmax = required_map<Mesh::Vertex_index, double>(mesh, "v:kmax", who);
-  auto kmin = required_map<Mesh::Vertex_index, double>(mesh, "v:kmin", who);
-  auto dmax = required_map<Mesh::Vertex_index, Kernel::Vector_3>(mesh, "v:dmax", who);
-  const auto [dmin, have_dmin] = mesh.property_map<Mesh::Vertex_index, Kernel::Vector_3>("v:dmin");
-  auto alpha = required_map<Mesh::Edge_index, double>(mesh, "e:alpha", who);
+  Curvature_maps maps(mesh, "the boundary sliver split");
   auto mean_line = [](const Kernel::Vector_3& x, const Kernel::Vector_3& y) {
     const Kernel::Vector_3 sum = x + (x * y < 0 ? -y : y);
     const double length = std::sqrt(sum.squared_length());
@@ -86,16 +81,12 @@ inline std::size_t split_boundary_slivers(Mesh& mesh, double max_opposite_angle)
       CGAL::Euler::split_face(to_new, mesh.next(h), mesh);
       const Mesh::Vertex_index v = mesh.target(to_new);
       mesh.point(v) = CGAL::midpoint(mesh.point(a), mesh.point(b));
-      kmax[v] = 0.5 * (kmax[a] + kmax[b]);
-      kmin[v] = 0.5 * (kmin[a] + kmin[b]);
-      dmax[v] = mean_line(dmax[a], dmax[b]);
-      if(have_dmin)
-      {
-        auto d = dmin;
-        d[v] = mean_line(d[a], d[b]);
-      }
+      maps.kmax[v] = 0.5 * (maps.kmax[a] + maps.kmax[b]);
+      maps.kmin[v] = 0.5 * (maps.kmin[a] + maps.kmin[b]);
+      maps.dmax[v] = mean_line(maps.dmax[a], maps.dmax[b]);
+      if(maps.have_dmin) maps.dmin[v] = mean_line(maps.dmin[a], maps.dmin[b]);
     }
-    set_alpha_of_new_edges(mesh, dmax, alpha, old_edges);
+    maps.set_alpha_of_new_edges(mesh, old_edges);
     splits += slivers.size();
   }
   return splits;

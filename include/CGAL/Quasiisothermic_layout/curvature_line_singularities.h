@@ -273,6 +273,7 @@ std::vector<std::complex<double>> smooth_line_field(const Face_connection<Triang
         Ap[f] = row_product(p, f);
         sum[0] += re_dot(p[f], Ap[f]);
       })[0];
+      if(!(pAp > 0)) break; // only at a zero search direction, or on non-finite input
       const double alpha = rs / pAp;
       sums = chunked_sums(nf, [&](std::size_t f, std::array<double, 2>& sum) {
         z[f] += alpha * p[f];
@@ -289,7 +290,7 @@ std::vector<std::complex<double>> smooth_line_field(const Face_connection<Triang
     }
   }
   residual = b_norm2 > 0 ? std::sqrt(r_norm2 / b_norm2) : 0;
-  if(!(residual <= tolerance) && !(residual < 1e3 * tolerance))
+  if(!(residual < 1e3 * tolerance))
     throw std::runtime_error("the smoothing of the curvature line field did not converge (relative residual " +
                              std::to_string(residual) + " after " + std::to_string(iterations) + " iterations)");
   return z;
