@@ -979,7 +979,7 @@ TEST_F(Cli, BoundarySliverSplit)
 {
   // A vertex 1% of the spacing inside a boundary edge's midpoint: the boundary triangle
   // (a, b, s) has an angle of 177.7 degrees at s. The layout stage splits that boundary edge.
-  if(!stage_available("layout")) GTEST_SKIP() << "no layout stage in this build";
+  ASSERT_TRUE(stage_available("layout"));
   const int n = 16;
   Soup s = grid(n);
   const long long a = 7, b = 8, d = n + 1 + 7; // (7, 0), (8, 0), (7, 1): the face (a, b, d)
