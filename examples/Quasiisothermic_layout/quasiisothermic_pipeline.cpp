@@ -2,9 +2,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
 // The whole pipeline as library calls, what `qiso` does without its checks, report and
-// figures: principal curvatures -> edge angles -> boundary angles and automatic cones ->
-// quasiisothermic parameterization -> seamless integer-grid layout -> quad mesh ->
-// S-isothermic optimisation -> incircles.
+// figures: principal curvatures (boundary slivers split) -> edge angles -> boundary angles
+// and automatic cones -> quasiisothermic parameterization -> seamless integer-grid layout ->
+// quad mesh -> S-isothermic optimisation -> incircles.
 //
 //   quasiisothermic_pipeline [mesh.off [s_isothermic.off]]
 //
@@ -25,9 +25,12 @@
 #include <CGAL/Quasiisothermic_layout/optimize_s_isothermic.h>
 #include <CGAL/Quasiisothermic_layout/principal_curvatures.h>
 #include <CGAL/Quasiisothermic_layout/seamless_layout.h>
+#include <CGAL/Quasiisothermic_layout/split_boundary_slivers.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
+#include <exception>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -37,7 +40,7 @@ using Mesh = CGAL::Surface_mesh<Kernel::Point_3>;
 using vertex_descriptor = Mesh::Vertex_index;
 namespace QL = CGAL::Quasiisothermic_layout;
 
-int main(int argc, char** argv)
+int run(int argc, char** argv)
 {
   const std::string path = argc > 1 ? argv[1] : std::string(QISO_EXAMPLE_DATA) + "/paraboloid.off";
   Mesh mesh;
@@ -47,13 +50,30 @@ int main(int argc, char** argv)
     return EXIT_FAILURE;
   }
 
-  // 1. Principal curvatures and directions per vertex, and the angle alpha of every edge
-  //    from the maximal curvature line (the paper's eq. 1).
+  // 1. Principal curvatures and directions per vertex. A boundary triangle flatter than 150
+  //    degrees across its boundary edge cannot keep the boundary angles the layout
+  //    prescribes: such edges are split at their midpoints (CAD tessellations have them; the
+  //    bundled meshes do not), with the curvatures of the new vertex the means of its edge's
+  //    ends (a sliver says little of the surface). Then the angle alpha of every edge from
+  //    the maximal curvature line (the paper's eq. 1).
   auto kmax = mesh.add_property_map<vertex_descriptor, double>("v:kmax").first;
   auto kmin = mesh.add_property_map<vertex_descriptor, double>("v:kmin").first;
   auto dmax = mesh.add_property_map<vertex_descriptor, Kernel::Vector_3>("v:dmax").first;
   auto dmin = mesh.add_property_map<vertex_descriptor, Kernel::Vector_3>("v:dmin").first;
   QL::estimate_principal_curvatures(mesh, kmax, kmin, dmax, dmin);
+  auto mean_line = [](const Kernel::Vector_3& x, const Kernel::Vector_3& y) { // directions as lines
+    const Kernel::Vector_3 sum = x + (x * y < 0 ? -y : y);
+    return sum / std::sqrt(sum.squared_length());
+  };
+  const auto splits = QL::split_boundary_slivers(mesh);
+  for(const auto& [v, a, b] : splits)
+  {
+    kmax[v] = 0.5 * (kmax[a] + kmax[b]);
+    kmin[v] = 0.5 * (kmin[a] + kmin[b]);
+    dmax[v] = mean_line(dmax[a], dmax[b]);
+    dmin[v] = mean_line(dmin[a], dmin[b]);
+  }
+  if(!splits.empty()) std::cout << splits.size() << " boundary edges split\n";
   auto alpha = mesh.add_property_map<Mesh::Edge_index, double>("e:alpha").first;
   QL::compute_curvature_line_angles(mesh, dmax, alpha);
 
@@ -105,4 +125,17 @@ int main(int argc, char** argv)
     return EXIT_FAILURE;
   }
   return residual < 1e-6 ? EXIT_SUCCESS : EXIT_FAILURE;
+}
+
+int main(int argc, char** argv)
+{
+  try
+  {
+    return run(argc, argv);
+  }
+  catch(const std::exception& e) // a mesh the method cannot take: the reason
+  {
+    std::cerr << "error: " << e.what() << '\n';
+    return EXIT_FAILURE;
+  }
 }

@@ -17,6 +17,7 @@
 
 #include <CGAL/Quasiisothermic_layout/Quasiisothermic_parameterization.h>
 #include <CGAL/Quasiisothermic_layout/modulus.h>
+#include <CGAL/Quasiisothermic_layout/split_boundary_slivers.h>
 
 #include <cctype>
 #include <fstream>
@@ -42,14 +43,11 @@ inline bool is_integer_token(const std::string& t, bool allow_sign)
   return true;
 }
 
-/// Splits, at its midpoint, every boundary edge whose triangle is nearly flat across it (the
-/// angle opposite the edge above `max_opposite_angle`), until none is left or after a few
-/// rounds. Such a triangle cannot keep the boundary angles the layout prescribes: its
-/// boundary edge may not flip, and the conformal map degenerates it. The split leaves the
-/// surface as it is. The curvature maps of the new vertex are the means of the edge's ends
-/// (the directions as lines: a sliver's plane says nothing of the tangent plane), and
-/// "e:alpha" of the new edges follows from them. Returns the number of splits.
-inline std::size_t split_boundary_slivers(Mesh& mesh, double max_opposite_angle)
+/// split_boundary_slivers() on the pipeline's mesh, with the curvature maps of every new
+/// vertex the means of its edge's ends (the directions as lines: a sliver's plane says
+/// nothing of the tangent plane), and "e:alpha" of the new edges from them. Returns the
+/// number of splits.
+inline std::size_t split_boundary_slivers(Mesh& mesh)
 {
   Curvature_maps maps(mesh, "the boundary sliver split");
   auto mean_line = [](const Kernel::Vector_3& x, const Kernel::Vector_3& y) {
@@ -57,39 +55,17 @@ inline std::size_t split_boundary_slivers(Mesh& mesh, double max_opposite_angle)
     const double length = std::sqrt(sum.squared_length());
     return length > 0 ? sum / length : x;
   };
-  const double cos_max = std::cos(max_opposite_angle);
-  std::size_t splits = 0;
-  for(int round = 0; round < 4; ++round)
+  const std::size_t old_edges = mesh.number_of_edges();
+  const auto inserted = CGAL::Quasiisothermic_layout::split_boundary_slivers(mesh);
+  for(const auto& [v, a, b] : inserted)
   {
-    std::vector<Mesh::Halfedge_index> slivers; // the face side of the boundary edge
-    for(Mesh::Halfedge_index h : mesh.halfedges())
-    {
-      if(mesh.is_border(h) || !mesh.is_border(mesh.opposite(h))) continue;
-      const Point_3 &a = mesh.point(mesh.source(h)), &b = mesh.point(mesh.target(h)),
-                    &c = mesh.point(mesh.target(mesh.next(h)));
-      const Kernel::Vector_3 ca = a - c, cb = b - c;
-      if(ca * cb < cos_max * std::sqrt(ca.squared_length() * cb.squared_length())) slivers.push_back(h);
-    }
-    if(slivers.empty()) break;
-    const std::size_t old_edges = mesh.number_of_edges();
-    for(Mesh::Halfedge_index h : slivers)
-    {
-      const Mesh::Vertex_index a = mesh.source(h), b = mesh.target(h);
-      // split_edge returns the halfedge from a to the new vertex, followed by h; the new
-      // edge joins the new vertex to the corner opposite the boundary edge.
-      const Mesh::Halfedge_index to_new = CGAL::Euler::split_edge(h, mesh);
-      CGAL::Euler::split_face(to_new, mesh.next(h), mesh);
-      const Mesh::Vertex_index v = mesh.target(to_new);
-      mesh.point(v) = CGAL::midpoint(mesh.point(a), mesh.point(b));
-      maps.kmax[v] = 0.5 * (maps.kmax[a] + maps.kmax[b]);
-      maps.kmin[v] = 0.5 * (maps.kmin[a] + maps.kmin[b]);
-      maps.dmax[v] = mean_line(maps.dmax[a], maps.dmax[b]);
-      if(maps.have_dmin) maps.dmin[v] = mean_line(maps.dmin[a], maps.dmin[b]);
-    }
-    maps.set_alpha_of_new_edges(mesh, old_edges);
-    splits += slivers.size();
+    maps.kmax[v] = 0.5 * (maps.kmax[a] + maps.kmax[b]);
+    maps.kmin[v] = 0.5 * (maps.kmin[a] + maps.kmin[b]);
+    maps.dmax[v] = mean_line(maps.dmax[a], maps.dmax[b]);
+    if(maps.have_dmin) maps.dmin[v] = mean_line(maps.dmin[a], maps.dmin[b]);
   }
-  return splits;
+  if(!inserted.empty()) maps.set_alpha_of_new_edges(mesh, old_edges);
+  return inserted.size();
 }
 
 } // namespace internal
@@ -193,7 +169,7 @@ inline void run_layout_stage(Pipeline& p, Output_files& out)
 
   // Boundary triangles flatter than 150 degrees across their boundary edge (slivers of CAD
   // exports and local refinements) are split first; no other mesh has them.
-  const std::size_t sliver_splits = internal::split_boundary_slivers(mesh, 150.0 * CGAL_PI / 180.0);
+  const std::size_t sliver_splits = internal::split_boundary_slivers(mesh);
 
   QL::Parameterization_options options;
   options.spacing_in_mean_edge_lengths = p.options.spacing;

@@ -47,6 +47,7 @@
 #include <CGAL/Quasiisothermic_layout/optimize_s_isothermic.h>
 #include <CGAL/Quasiisothermic_layout/principal_curvatures.h>
 #include <CGAL/Quasiisothermic_layout/seamless_layout.h>
+#include <CGAL/Quasiisothermic_layout/split_boundary_slivers.h>
 
 #include <boost/property_map/property_map.hpp>
 #include <boost/property_map/vector_property_map.hpp>
@@ -386,6 +387,109 @@ TEST(Generic, UserSuppliedVertexPointMap)
   }
   const auto vpm = boost::make_iterator_property_map(points.begin(), get(boost::vertex_index, mesh));
   expect_same_results(reference(), run_pipeline<Surface_mesh_epick>(mesh, CGAL::parameters::vertex_point_map(vpm)));
+}
+
+/// A planar 4 x 4 grid of unit cells whose bottom-left cell has an extra vertex s 0.005
+/// above its bottom edge, a quarter along it: the boundary triangle (a, b, s) has an angle
+/// of 178.8 degrees at s. Halving that edge leaves 177.7 degrees in (a, m, s), so a second
+/// round halves (a, m) as well.
+Soup grid_with_boundary_sliver()
+{
+  Soup s;
+  auto index = [](std::size_t i, std::size_t j) { return j * 5 + i; };
+  for(std::size_t j = 0; j < 5; ++j)
+    for(std::size_t i = 0; i < 5; ++i) s.points.emplace_back(double(i), double(j), 0.0);
+  const std::size_t sliver = s.points.size();
+  s.points.emplace_back(0.25, 0.005, 0.0);
+  for(std::size_t j = 0; j < 4; ++j)
+    for(std::size_t i = 0; i < 4; ++i)
+    {
+      const std::size_t a = index(i, j), b = index(i + 1, j), c = index(i + 1, j + 1), d = index(i, j + 1);
+      if(i == 0 && j == 0)
+        s.faces.insert(s.faces.end(), {{a, b, sliver}, {a, sliver, d}, {sliver, b, c}, {sliver, c, d}});
+      else
+        s.faces.insert(s.faces.end(), {{a, b, c}, {a, c, d}});
+    }
+  return s;
+}
+
+template <class Mesh>
+void expect_boundary_slivers_split()
+{
+  using vertex_descriptor = typename boost::graph_traits<Mesh>::vertex_descriptor;
+  using halfedge_descriptor = typename boost::graph_traits<Mesh>::halfedge_descriptor;
+  Mesh mesh;
+  build<Mesh, Epick::Point_3>(mesh, grid_with_boundary_sliver());
+  const auto vpm = get(CGAL::vertex_point, mesh);
+  auto xyz = [&](vertex_descriptor v) {
+    const auto& p = get(vpm, v);
+    return std::array<double, 3>{CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())};
+  };
+  auto angle_at = [&](vertex_descriptor c, vertex_descriptor a, vertex_descriptor b) {
+    const auto pc = xyz(c), pa = xyz(a), pb = xyz(b);
+    double dot = 0, la = 0, lb = 0;
+    for(int i = 0; i < 3; ++i)
+    {
+      dot += (pa[i] - pc[i]) * (pb[i] - pc[i]);
+      la += (pa[i] - pc[i]) * (pa[i] - pc[i]);
+      lb += (pb[i] - pc[i]) * (pb[i] - pc[i]);
+    }
+    return std::acos(dot / std::sqrt(la * lb)) * 180 / CGAL_PI;
+  };
+  // The largest angle opposite a boundary edge, the area (the grid's 16), the smallest
+  // signed area of a triangle (all face +z).
+  auto measure = [&](double& worst, double& area, double& smallest) {
+    worst = 0, area = 0, smallest = 1;
+    for(auto f : faces(mesh))
+    {
+      const halfedge_descriptor h = halfedge(f, mesh);
+      const auto p = xyz(source(h, mesh)), q = xyz(target(h, mesh)), r = xyz(target(next(h, mesh), mesh));
+      const double a = 0.5 * ((q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]));
+      area += a;
+      smallest = std::min(smallest, a);
+      for(halfedge_descriptor g : CGAL::halfedges_around_face(h, mesh))
+        if(CGAL::is_border(opposite(g, mesh), mesh))
+          worst = std::max(worst, angle_at(target(next(g, mesh), mesh), source(g, mesh), target(g, mesh)));
+    }
+  };
+  double worst = 0, area = 0, smallest = 0;
+  measure(worst, area, smallest);
+  ASSERT_GT(worst, 178.0);
+  const std::size_t nv = num_vertices(mesh), nf = num_faces(mesh);
+
+  const auto inserted = QL::split_boundary_slivers(mesh);
+  ASSERT_EQ(inserted.size(), 2u);
+  EXPECT_EQ(num_vertices(mesh), nv + 2);
+  EXPECT_EQ(num_faces(mesh), nf + 2);
+  for(const auto& split : inserted)
+  {
+    EXPECT_TRUE(CGAL::is_border(split.vertex, mesh));
+    const auto p = xyz(split.vertex), a = xyz(split.source), b = xyz(split.target);
+    for(int i = 0; i < 3; ++i) EXPECT_NEAR(p[i], 0.5 * (a[i] + b[i]), 1e-15);
+  }
+  EXPECT_NEAR(xyz(inserted[0].vertex)[0], 0.5, 1e-15);
+  EXPECT_NEAR(xyz(inserted[1].vertex)[0], 0.25, 1e-15);
+  measure(worst, area, smallest);
+  EXPECT_LE(worst, 150.0);
+  EXPECT_NEAR(area, 16.0, 1e-12);
+  EXPECT_GT(smallest, 0.0);
+  EXPECT_TRUE(CGAL::is_valid_polygon_mesh(mesh));
+
+  // A mesh without slivers stays as it is.
+  Mesh smooth;
+  build<Mesh, Epick::Point_3>(smooth, paraboloid());
+  const std::size_t smooth_faces = num_faces(smooth);
+  EXPECT_TRUE(QL::split_boundary_slivers(smooth).empty());
+  EXPECT_EQ(num_faces(smooth), smooth_faces);
+}
+
+TEST(Generic, SplitBoundarySlivers)
+{
+  expect_boundary_slivers_split<Surface_mesh_epick>();
+  expect_boundary_slivers_split<CGAL::Polyhedron_3<Epick, CGAL::Polyhedron_items_with_id_3>>();
+#ifdef QISO_TEST_WITH_OPENMESH
+  expect_boundary_slivers_split<Open_mesh>();
+#endif
 }
 
 } // namespace

@@ -118,8 +118,9 @@ struct Parameterization_report
 ///    that metric exists for any angles that satisfy Gauss-Bonnet; here the cut and
 ///    boundary edges do not flip (the output is the input mesh with its cut), so a triangle
 ///    next to them can stay degenerate: the cut is then sought again around such a cut edge,
-///    and one next to the boundary is an error. `Conformal_solve_report::intrinsic_flips`
-///    says whether the flips were needed;
+///    and one next to the boundary is an error (`split_boundary_slivers()` removes its
+///    usual cause beforehand). `Conformal_solve_report::intrinsic_flips` says whether the
+///    flips were needed;
 /// 4. a breadth-first layout of the cut disk with the new lengths, started with one boundary
 ///    edge at its angle \f$\alpha\f$ from the \f$v\f$ axis: by construction every boundary
 ///    edge then meets the \f$v\f$ axis at its \f$\alpha\f$. Every corner of the input gets
