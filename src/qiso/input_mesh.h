@@ -193,6 +193,12 @@ inline void prescan_off(std::istream& in, const std::string& name, std::size_t b
       std::istringstream ss(line.substr(0, line.find('#')));
       while(numbers < header_numbers && ss >> token)
       {
+        // CGAL's header parser reads a binary header's counts unchecked (and doubles one in int
+        // arithmetic): qiso reads ASCII only, so the keyword is refused before it parses. Its
+        // keywords end at any character that is not alphanumeric, so BINARY may also follow
+        // OFF within one token here ("OFF\x0eBINARY").
+        if(token.find("BINARY") != std::string::npos)
+          throw Input_error("'" + name + "' is a binary OFF file; qiso reads ASCII OFF, OBJ or PLY");
         const bool keyword = first && token.find("OFF") != std::string::npos;
         first = false;
         if(keyword)
@@ -200,10 +206,6 @@ inline void prescan_off(std::istream& in, const std::string& name, std::size_t b
           if(token.find('n') != std::string::npos) header_numbers = 4;
           continue;
         }
-        // CGAL's header parser reads a binary header's counts unchecked (and doubles one in int
-        // arithmetic): qiso reads ASCII only, so the keyword is refused before it parses.
-        if(token.compare(0, 6, "BINARY") == 0 && (token.size() == 6 || !std::isalnum((unsigned char)token[6])))
-          throw Input_error("'" + name + "' is a binary OFF file; qiso reads ASCII OFF, OBJ or PLY");
         ++numbers;
         const std::size_t sign = (token[0] == '-' || token[0] == '+') ? 1 : 0;
         std::size_t digits = sign;

@@ -825,6 +825,9 @@ TEST_F(Cli, FuzzerFindings)
     // signed overflow (UBSan) in CGAL's OFF header parser: the keyword BINARY on the line
     // after OFF, then three big-endian counts read from text, one of them doubled in int.
     {"off_binary_keyword.off", "OFF\nBINARY\x06UUUUUUU0 0\n1eeeeeeeeee0\n0 1 0\n3 0 1 7\n"},
+    // float-cast-overflow (UBSan) in the same parser: BINARY after OFF and a control
+    // character, which ends CGAL's keyword but is no white space to split a token.
+    {"off_binary_after_control.off", std::string("# comment\nOFF\x0e" "BINARY\xff\x0f 1 0\n3 0 1 2 255 0 0000000\n000 1 2\n")},
   };
   for(const auto& [name, content] : findings) expect_refused(file(name, content), {});
 }
