@@ -31,6 +31,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <mutex>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -187,18 +188,22 @@ public:
   const std::filesystem::path& directory() const { return directory_; }
   const std::filesystem::path& staging_directory() const { return staging_; }
 
-  /// Writes one file through `writer` into the staging area; throws when it fails.
+  /// Writes one file through `writer` into the staging area; throws when it fails. Several
+  /// threads may write files of different names at once.
   void write(const std::string& name, const std::function<void(std::ostream&)>& writer)
   {
     namespace fs = std::filesystem;
     if(name.empty() || name.find('/') != std::string::npos || name[0] == '.')
       throw std::logic_error("qiso: invalid output file name '" + name + "'");
     const fs::path path = staging_ / name;
-    register_staged(path);
-    std::error_code ec;
-    fs::create_directories(staging_, ec);
-    if(ec)
-      throw std::runtime_error("cannot create output directory next to '" + directory_.string() + "': " + ec.message());
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      register_staged(path);
+      std::error_code ec;
+      fs::create_directories(staging_, ec);
+      if(ec)
+        throw std::runtime_error("cannot create output directory next to '" + directory_.string() + "': " + ec.message());
+    }
     {
       std::ofstream out(path, std::ios::binary);
       if(!out) throw std::runtime_error("cannot write '" + (directory_ / name).string() + "': " + std::strerror(errno));
@@ -206,6 +211,7 @@ public:
       out.flush();
       if(!out) throw std::runtime_error("writing '" + (directory_ / name).string() + "' failed");
     }
+    const std::lock_guard<std::mutex> lock(mutex_);
     staged_.insert(name);
   }
 
@@ -299,6 +305,7 @@ private:
 
   std::filesystem::path directory_, staging_;
   std::set<std::string> staged_;
+  std::mutex mutex_; // of staged_ and the signal handler's list, for write()
   bool installed_ = false;
 };
 

@@ -19,6 +19,10 @@
 #include <CGAL/Quasiisothermic_layout/modulus.h>
 #include <CGAL/Quasiisothermic_layout/split_boundary_slivers.h>
 
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/parallel_invoke.h>
+#endif
+
 #include <cctype>
 #include <fstream>
 #include <iostream>
@@ -298,8 +302,15 @@ inline void run_layout_stage(Pipeline& p, Output_files& out)
     for(const Layout_cone& k : cones)
       os << output_vertex_index(p.input, k.vertex) << ' ' << k.curvature_over_pi << '\n';
   });
-  out.write("layout.obj", [&](std::ostream& os) { write_layout_obj(os, mesh, uv); });
-  write_layout_figures(p, out);
+  // layout.obj and the figures only read the mesh: written side by side.
+  auto write_obj = [&] { out.write("layout.obj", [&](std::ostream& os) { write_layout_obj(os, mesh, uv); }); };
+  auto write_figures = [&] { write_layout_figures(p, out); };
+#ifdef CGAL_LINKED_WITH_TBB
+  tbb::parallel_invoke(write_obj, write_figures);
+#else
+  write_obj();
+  write_figures();
+#endif
 }
 
 } // namespace qiso
