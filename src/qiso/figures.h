@@ -64,14 +64,14 @@ inline svg::View input_view(const Mesh& mesh)
 
 /// Writes layout.svg (the parameter domain with the integer grid, the faint triangles, the
 /// boundary, the cuts and the cones) and modulus.svg (the histogram of the modulus Q and
-/// Q per edge on the mesh) from the maps "h:uv", "e:seam" and "e:alpha" and p.cones.
-inline void write_layout_figures(Pipeline& p, Output_files& out)
+/// Q per edge on the mesh) from the maps "h:uv" and "e:seam", p.cones, and the modulus as
+/// the layout stage computed it: `q` per edge (by edge index) and its statistics `stats`.
+inline void write_layout_figures(const Pipeline& p, Output_files& out, const std::vector<double>& q,
+                                 const CGAL::Quasiisothermic_layout::Modulus_statistics& stats)
 {
-  namespace QL = CGAL::Quasiisothermic_layout;
   const Mesh& mesh = p.input.mesh;
   const auto [uv, have_uv] = mesh.property_map<Mesh::Halfedge_index, Kernel::Point_2>("h:uv");
-  const auto [alpha, have_alpha] = mesh.property_map<Mesh::Edge_index, double>("e:alpha");
-  if(!have_uv || !have_alpha) throw std::runtime_error("the layout figures need 'h:uv' and 'e:alpha'");
+  if(!have_uv) throw std::runtime_error("the layout figures need 'h:uv'");
   const auto seam_map = mesh.property_map<Mesh::Edge_index, bool>("e:seam");
   const auto seam = seam_map.first;
   const bool have_seam = seam_map.second;
@@ -147,9 +147,6 @@ inline void write_layout_figures(Pipeline& p, Output_files& out)
   out.write("layout.svg", [&](std::ostream& os) { svg::write_layout_svg(os, layout); });
 
   // The modulus.
-  std::vector<double> q(mesh.number_of_edges() + mesh.number_of_removed_edges(), 0.0);
-  const QL::Modulus_statistics stats =
-    QL::compute_modulus(mesh, alpha, uv, boost::make_iterator_property_map(q.begin(), get(boost::edge_index, mesh)));
   svg::Modulus_figure modulus;
   std::vector<long> face_position(mesh.number_of_faces() + mesh.number_of_removed_faces(), -1);
   for(Mesh::Face_index f : mesh.faces())

@@ -232,7 +232,9 @@ inline void run_layout_stage(Pipeline& p, Output_files& out)
     detection.smoothing_length *= 1.5;
   }
   if(r.seam_edges > 0) p.report["seamless"] = std::move(seamless_report);
-  const QL::Modulus_statistics modulus = QL::compute_modulus(mesh, alpha, uv);
+  std::vector<double> edge_modulus(mesh.number_of_edges() + mesh.number_of_removed_edges(), 0.0);
+  const QL::Modulus_statistics modulus = QL::compute_modulus(
+    mesh, alpha, uv, boost::make_iterator_property_map(edge_modulus.begin(), get(boost::edge_index, mesh)));
 
   Json& b = p.report["boundary"];
   b["vertices"] = r.boundary.boundary_vertices;
@@ -304,7 +306,7 @@ inline void run_layout_stage(Pipeline& p, Output_files& out)
   });
   // layout.obj and the figures only read the mesh: written side by side.
   auto write_obj = [&] { out.write("layout.obj", [&](std::ostream& os) { write_layout_obj(os, mesh, uv); }); };
-  auto write_figures = [&] { write_layout_figures(p, out); };
+  auto write_figures = [&] { write_layout_figures(p, out, edge_modulus, modulus); };
 #ifdef CGAL_LINKED_WITH_TBB
   tbb::parallel_invoke(write_obj, write_figures);
 #else
