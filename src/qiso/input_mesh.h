@@ -1,7 +1,8 @@
 // Copyright (c) 2026 The Quasiisothermic_layout authors.
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
-// Reading and checking qiso's input. OFF, OBJ and PLY are read by CGAL's readers after a
+// Reading and checking qiso's input. Plain ASCII OFF (one record per line, nothing else)
+// is parsed in one pass; every other OFF, OBJ and PLY is read by CGAL's readers after a
 // pre-scan of the file that mirrors their record structure and bounds every count they
 // allocate from (header counts, per-face vertex counts, PLY list lengths) by what the
 // file can hold. The polygon soup is then repaired where the repair is unambiguous and
@@ -36,6 +37,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -640,6 +642,83 @@ struct Union_find
 
 using Polygon = std::vector<std::size_t>;
 
+/// The plain ASCII OFF of large meshes, parsed in one pass without streams: the keyword
+/// `OFF` alone on the first line, the three counts, then one record per line, a vertex as
+/// exactly three coordinates, a face as its vertex count (3 to 64) and as many indices, and
+/// nothing after the last face but white space. Anything else (comments, colors, normals,
+/// a leading `+`, `nan`, several records on one line, counts the file cannot hold) returns
+/// false with `points` and `polygons` empty, and the file goes through the pre-scan and
+/// CGAL's reader, which take every OFF variant and name what is wrong. Both parse a number
+/// to the nearest double, so the two readers give the same soup.
+inline bool read_plain_off(const std::string& content, std::vector<Point_3>& points, std::vector<Polygon>& polygons)
+{
+  const char* at = content.data();
+  const char* const end = at + content.size();
+  auto fail = [&] {
+    points.clear();
+    polygons.clear();
+    return false;
+  };
+  auto skip_blanks = [&] { // within the line
+    while(at < end && (*at == ' ' || *at == '\t')) ++at;
+  };
+  auto end_of_line = [&] { // blanks, an optional '\r', then '\n' or the end of the file
+    skip_blanks();
+    if(at < end && *at == '\r') ++at;
+    if(at == end) return true;
+    if(*at != '\n') return false;
+    ++at;
+    return true;
+  };
+  auto is_separator = [&](const char* p) { return p == end || *p == ' ' || *p == '\t' || *p == '\r' || *p == '\n'; };
+  auto read_index = [&](std::size_t& value) {
+    skip_blanks();
+    const char* first = at;
+    while(at < end && *at >= '0' && *at <= '9' && at - first < 12) ++at;
+    if(at == first || !is_separator(at)) return false;
+    value = 0;
+    for(const char* p = first; p < at; ++p) value = 10 * value + std::size_t(*p - '0');
+    return true;
+  };
+  auto read_coordinate = [&](double& value) {
+    skip_blanks();
+    const char* first = at;
+    while(at < end && ((*at >= '0' && *at <= '9') || *at == '-' || *at == '+' || *at == '.' || *at == 'e' || *at == 'E'))
+      ++at;
+    if(at == first || !is_separator(at)) return false;
+    const auto parsed = std::from_chars(first, at, value, std::chars_format::general);
+    return parsed.ec == std::errc() && parsed.ptr == at;
+  };
+
+  points.clear();
+  polygons.clear();
+  if(content.compare(0, 3, "OFF") != 0) return false;
+  at += 3;
+  std::size_t nv = 0, nf = 0, ne = 0;
+  if(!end_of_line() || !read_index(nv) || !read_index(nf) || !read_index(ne) || !end_of_line()) return fail();
+  // The bounds of the pre-scan: a vertex line has at least 6 bytes, a face line at least 8.
+  if(nv == 0 || nf == 0 || nv > content.size() / 6 || nf > content.size() / 8) return fail();
+  points.reserve(nv);
+  for(std::size_t i = 0; i < nv; ++i)
+  {
+    double x, y, z;
+    if(!read_coordinate(x) || !read_coordinate(y) || !read_coordinate(z) || !end_of_line()) return fail();
+    points.emplace_back(x, y, z);
+  }
+  polygons.resize(nf);
+  for(Polygon& polygon : polygons)
+  {
+    std::size_t n = 0;
+    if(!read_index(n) || n < 3 || n > 64) return fail();
+    polygon.resize(n);
+    for(std::size_t& v : polygon)
+      if(!read_index(v) || v >= nv) return fail();
+    if(!end_of_line()) return fail();
+  }
+  while(at < end && std::isspace((unsigned char)*at)) ++at;
+  return at == end ? true : fail();
+}
+
 // Reads the polygon soup with CGAL's reader for `format`, after the pre-scan.
 inline void read_soup(const std::string& content, const std::string& format, const std::string& name,
                       std::vector<Point_3>& points, std::vector<Polygon>& polygons)
@@ -649,6 +728,7 @@ inline void read_soup(const std::string& content, const std::string& format, con
   {
     if(format == "off")
     {
+      if(read_plain_off(content, points, polygons)) return;
       {
         std::istringstream scan(content);
         prescan_off(scan, name, content.size());

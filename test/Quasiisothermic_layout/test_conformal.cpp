@@ -33,10 +33,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <complex>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <memory>
 #include <numeric>
@@ -1617,4 +1619,69 @@ TEST(InputMesh, PolygonFilledAsAHoleLeavesNoGarbage)
   ASSERT_EQ(input.mesh_vertex_of_file_vertex.size(), input.file_vertices);
   for(std::size_t i = 0; i < input.file_vertices; ++i)
     ASSERT_LT(input.mesh_vertex_of_file_vertex[i], m.number_of_vertices());
+}
+
+TEST(InputMesh, PlainOffReaderAgreesWithCgal)
+{
+  // The one-pass reader of plain ASCII OFF must give the soup CGAL's reader gives, bit for
+  // bit, and must hand every other OFF variant to it (returning false, nothing read).
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> uniform(-1, 1);
+  std::ostringstream plain;
+  const int n = 400;
+  plain << "OFF\n" << n << ' ' << n - 2 << " 0\n";
+  for(int i = 0; i < n; ++i)
+  {
+    // Coordinates as writers print them: shortest round trip, fixed, scientific, integers.
+    const double x = uniform(random) * std::pow(10.0, int(i % 13) - 6), y = uniform(random), z = std::round(100 * uniform(random));
+    std::ostringstream fixed, scientific;
+    fixed << std::fixed << std::setprecision(i % 9) << y;
+    scientific << std::scientific << std::setprecision(17) << x;
+    plain << (i % 2 ? scientific.str() : std::to_string(x)) << (i % 3 ? " " : " \t ") << fixed.str() << ' ' << z
+          << (i % 5 ? "\n" : " \r\n");
+  }
+  for(int f = 0; f < n - 2; ++f) plain << "3 " << f << ' ' << f + 1 << ' ' << f + 2 << (f % 4 ? "\n" : "  \n");
+  plain << "\n \n";
+  const std::string content = plain.str();
+
+  std::vector<qiso::Point_3> fast_points, cgal_points;
+  std::vector<std::vector<std::size_t>> fast_faces, cgal_faces;
+  ASSERT_TRUE(qiso::internal::read_plain_off(content, fast_points, fast_faces));
+  std::istringstream in(content);
+  ASSERT_TRUE(CGAL::IO::read_OFF(in, cgal_points, cgal_faces));
+  ASSERT_EQ(fast_points.size(), cgal_points.size());
+  for(std::size_t i = 0; i < fast_points.size(); ++i)
+    for(int c = 0; c < 3; ++c) ASSERT_EQ(fast_points[i][c], cgal_points[i][c]) << "vertex " << i;
+  EXPECT_EQ(fast_faces, cgal_faces);
+
+  const std::string triangle = "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  ASSERT_TRUE(qiso::internal::read_plain_off(triangle, fast_points, fast_faces));
+  const std::vector<std::string> others = {
+    "# comment\n" + triangle,                        // a comment
+    "OFF\n3 1 0\n0 0 0 # origin\n1 0 0\n0 1 0\n3 0 1 2\n",
+    "OFF 3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",     // the counts on the keyword's line
+    "COFF\n3 1 0\n0 0 0 1 0 0\n1 0 0 1 0 0\n0 1 0 1 0 0\n3 0 1 2\n",
+    "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 255 0 0\n", // a face color
+    "OFF\n3 1 0\n+0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",  // a sign CGAL reads, from_chars not
+    "OFF\n3 1 0\nnan 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+    "OFF\n3 1 0\n1e999 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", // out of range
+    "OFF\n3 1 0\n0 0 0 1 0 0\n0 1 0\n3 0 1 2\n",    // two vertices on a line
+    "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n",   // an index out of range
+    "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1\n",     // truncated
+    "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\nextra\n",
+    "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",   // a face missing
+    "OFF\n300000000 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+    "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n",     // a face of two vertices
+    "OFF\x0e" "BINARY\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"};
+  for(const std::string& text : others)
+  {
+    EXPECT_FALSE(qiso::internal::read_plain_off(text, fast_points, fast_faces)) << text;
+    EXPECT_TRUE(fast_points.empty() && fast_faces.empty()) << text;
+  }
+  // The reader's result is the same mesh either way: with and without a comment line.
+  const qiso::Input_mesh a = qiso::parse_input_mesh(content, "off", "plain.off");
+  const qiso::Input_mesh b = qiso::parse_input_mesh("# a comment sends it to CGAL's reader\n" + content, "off", "commented.off");
+  ASSERT_EQ(a.mesh.number_of_vertices(), b.mesh.number_of_vertices());
+  ASSERT_EQ(a.mesh.number_of_faces(), b.mesh.number_of_faces());
+  for(auto v : a.mesh.vertices()) ASSERT_EQ(a.mesh.point(v), b.mesh.point(v));
 }
