@@ -719,7 +719,8 @@ inline bool read_plain_off(const std::string& content, std::vector<Point_3>& poi
   return at == end ? true : fail();
 }
 
-// Reads the polygon soup with CGAL's reader for `format`, after the pre-scan.
+// Reads the polygon soup: plain ASCII OFF in one pass, else with CGAL's reader for `format`,
+// after the pre-scan.
 inline void read_soup(const std::string& content, const std::string& format, const std::string& name,
                       std::vector<Point_3>& points, std::vector<Polygon>& polygons)
 {
