@@ -6,9 +6,9 @@
 // Hessian against finite differences, its convexity; the solver on flat meshes (its own
 // angles must give u = const); the boundary angle formula; the layout on the isothermic
 // reference surfaces against their exact isothermic coordinates (fed the exact principal
-// directions), under refinement, rigid motion, scaling and re-indexing; cones and
-// Gauss-Bonnet on the quadrics; the cut graph; the projective interpolation weights; and
-// the qiso layout stage end to end.
+// directions, and the default estimator's), under refinement, rigid motion, scaling and
+// re-indexing; cones and Gauss-Bonnet on the quadrics; the cut graph; the projective
+// interpolation weights; and the qiso layout stage end to end.
 
 #include "reference_surfaces.h"
 
@@ -23,6 +23,7 @@
 #include <CGAL/Quasiisothermic_layout/internal/corner_table.h>
 #include <CGAL/Quasiisothermic_layout/internal/lobachevsky.h>
 #include <CGAL/Quasiisothermic_layout/modulus.h>
+#include <CGAL/Quasiisothermic_layout/principal_curvatures.h>
 
 #include <CGAL/Eigen_solver_traits.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -852,6 +853,39 @@ TEST(Parameterization, IsothermicSurfacesGiveTheExactIsothermicCoordinates)
     EXPECT_LE(r->report.max_boundary_alignment_error, 1e-9) << name;
     EXPECT_LE(r->modulus.boundary_max, 1e-9) << name;
     EXPECT_EQ(r->modulus.edges, r->mesh.number_of_edges());
+  }
+}
+
+TEST(Parameterization, EstimatedDirectionsGiveTheExactCurvatureLines)
+{
+  // The whole chain as a user runs it: the default curvature estimator's directions give
+  // alpha, the layout follows them, and its modulus is measured against the exact
+  // principal directions (the test above feeds the exact ones).
+  for(const std::string& name : Reference_surfaces::isothermic_surface_names())
+  {
+    const Reference_mesh& ref = reference(name, 3000);
+    auto r = prepare(ref);
+    const auto exact_alpha = r->mesh.add_property_map<Mesh::Edge_index, double>("e:exact_alpha").first;
+    for(auto e : r->mesh.edges()) exact_alpha[e] = r->alpha[e];
+    auto kmax = r->mesh.add_property_map<vertex_descriptor, double>("v:kmax").first;
+    auto kmin = r->mesh.add_property_map<vertex_descriptor, double>("v:kmin").first;
+    auto dmax = r->mesh.property_map<vertex_descriptor, Kernel::Vector_3>("v:dmax").first;
+    auto dmin = r->mesh.add_property_map<vertex_descriptor, Kernel::Vector_3>("v:dmin").first;
+    QL::estimate_principal_curvatures(r->mesh, kmax, kmin, dmax, dmin);
+    QL::compute_curvature_line_angles(r->mesh, dmax, r->alpha);
+    parameterize(*r, {});
+    const QL::Modulus_statistics against_exact = QL::compute_modulus(r->mesh, exact_alpha, r->uv);
+    const double fit = fit_to_exact_coordinates(ref, *r);
+    std::printf("[%s, estimated directions] modulus against the exact directions: mean %.3g max %.3g; "
+                "against the estimated ones: mean %.3g; fit %.3g; Newton %zu, flipped %zu\n",
+                name.c_str(), against_exact.mean, against_exact.max, r->modulus.mean, fit,
+                r->report.conformal.iterations, r->report.flipped_triangles);
+    EXPECT_EQ(r->report.boundary.required_cone_curvature_over_pi, 0) << name;
+    EXPECT_LE(against_exact.mean, 0.002) << name;
+    EXPECT_LE(against_exact.max, 0.03) << name;
+    EXPECT_EQ(r->report.flipped_triangles, 0u) << name;
+    EXPECT_LE(r->report.conformal.iterations, 10u) << name;
+    EXPECT_LE(r->report.conformal.max_angle_error, 1e-10) << name;
   }
 }
 
