@@ -5,8 +5,9 @@
 // factorization of the same mesh's cotangent Laplacian (same factorization library), the
 // whole parameterization against CGAL's Discrete_conformal_map_parameterizer_3 (as in its
 // simple_parameterization example: circular border, SparseLU) and LSCM_parameterizer_3 (two
-// fixed vertices) on the same meshes, and the qiso layout stage as a whole process. The
-// surface is Enneper's with its exact curvature line angles.
+// fixed vertices) on the same meshes, and the qiso layout stage as a whole process against
+// CGAL's DCM example program (read, map, write) on the same file. The surface is Enneper's
+// with its exact curvature line angles.
 
 #ifndef QISO_BENCH_CONFORMAL_H
 #define QISO_BENCH_CONFORMAL_H
@@ -195,6 +196,11 @@ inline void run(const Config& config, Table& table)
       table.add(section, "qiso --stage layout (whole process)", T,
                 measure_process({config.qiso_executable, c.off, "--stage", "layout", "--quiet", "-o",
                                  (std::filesystem::path(config.work_directory) / "conformal_out").string()}));
+#ifdef QISO_CGAL_PARAMETERIZATION
+    table.add(section, "CGAL DCM example: read, DCM, write (whole process)", T,
+              measure_process({QISO_CGAL_PARAMETERIZATION, c.off,
+                               (std::filesystem::path(config.work_directory) / "conformal_dcm.off").string()}));
+#endif
 
     auto ratio = [&](const std::string& a, const std::string& b, const std::string& what, const std::string& note) {
       const Measurement* x = table.find(section, a, T);
@@ -212,6 +218,11 @@ inline void run(const Config& config, Table& table)
           "parameterization / CGAL LSCM", "< 1: faster");
     ratio("qiso --stage layout (whole process)", "CGAL Discrete_conformal_map_parameterizer_3",
           "qiso layout process / CGAL DCM (in process)", "< 1: faster; DCM without its file I/O");
+    // Enneper's surface has no umbilic: the layout stage finds no cone, so it is the
+    // parameterization alone (boundary angles, conformal map, layout), without a seamless
+    // correction; the scale section measures the stage with cones on the roof.
+    ratio("qiso --stage layout (whole process)", "CGAL DCM example: read, DCM, write (whole process)",
+          "qiso layout process / CGAL DCM example process", "target <= 1.0 at 400k (no cones)");
   }
 }
 
