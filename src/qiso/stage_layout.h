@@ -212,10 +212,11 @@ inline void run_layout_stage(Pipeline& p, Output_files& out)
     std::tie(uv, created) = mesh.add_property_map<Mesh::Halfedge_index, Kernel::Point_2>("h:uv", Kernel::Point_2(0, 0));
     std::tie(log_scale, created) = mesh.add_property_map<Mesh::Vertex_index, double>("v:log_scale", 0.0);
     std::tie(seam, created) = mesh.add_property_map<Mesh::Edge_index, bool>("e:seam", false);
-    QL::Quasiisothermic_parameterization<Mesh> parameterization(options);
     try
     {
-      r = parameterization.parameterize(mesh, alpha, cones, uv, log_scale, seam);
+      // A temporary: its conformal solver keeps the factorization of the Hessian, which is
+      // released here, before the seamless correction factorizes its own system.
+      r = QL::Quasiisothermic_parameterization<Mesh>(options).parameterize(mesh, alpha, cones, uv, log_scale, seam);
       p.cones = cones;
       // With cones the layout has cuts; the seamless correction makes the grid continue across them.
       if(r.seam_edges > 0) seamless_report = make_layout_seamless(p);
