@@ -62,7 +62,7 @@ using Reference_surfaces::Vec3;
 
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
+constexpr double pi = Reference_surfaces::pi;
 
 // ---------------------------------------------------------------------------------------
 // Fixtures: reference meshes (cached, they take a second each), their Surface_mesh with

@@ -57,7 +57,7 @@ using Mesh = CGAL::Surface_mesh<K::Point_3>;
 using vertex_descriptor = Mesh::Vertex_index;
 using halfedge_descriptor = Mesh::Halfedge_index;
 using face_descriptor = Mesh::Face_index;
-constexpr double pi = 3.14159265358979323846;
+constexpr double pi = Reference_surfaces::pi;
 
 // ---------------------------------------------------------------------------------------
 // Meshes and layouts.

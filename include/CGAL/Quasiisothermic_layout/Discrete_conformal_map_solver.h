@@ -6,6 +6,8 @@
 
 #include <CGAL/Quasiisothermic_layout/Sparse_cholesky_solver_traits.h>
 #include <CGAL/Quasiisothermic_layout/internal/conformal_energy.h>
+#include <CGAL/Quasiisothermic_layout/internal/constants.h>
+#include <CGAL/Quasiisothermic_layout/internal/Stopwatch.h>
 #include <CGAL/Quasiisothermic_layout/internal/corner_table.h>
 
 #include <CGAL/Default.h>
@@ -14,7 +16,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <memory>
@@ -96,7 +97,7 @@ struct Has_eigen_sparse_storage<M, std::void_t<decltype(std::declval<M&>().eigen
 // exact two-term product).
 inline double gauss_bonnet_residual(const std::vector<double>& theta, std::size_t faces)
 {
-  const double pi = 3.14159265358979323846;
+  const double pi = internal::pi;
   double sum = 0, compensation = 0;
   auto add = [&](double v) {
     const double t = sum + v;
@@ -246,10 +247,8 @@ public:
                                const std::vector<std::array<int, 3>>& opposite_edge, std::vector<double> log_length,
                                std::vector<double> target, std::vector<double>& u)
   {
-    using Clock = std::chrono::steady_clock;
-    const auto start = Clock::now();
-    auto seconds_since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
-    const double pi = 3.14159265358979323846;
+    const internal::Stopwatch watch;
+    const double pi = internal::pi;
     const std::size_t n = target.size(), faces = corner_vertex.size();
     Conformal_solve_report report;
     report.solver = name();
@@ -280,9 +279,9 @@ public:
 
     internal::Conformal_evaluation current, trial;
     auto evaluate = [&](const std::vector<double>& at, internal::Conformal_evaluation& out) {
-      const auto t = Clock::now();
+      const internal::Stopwatch step_watch;
       energy.evaluate(at, out, true);
-      report.energy_seconds += seconds_since(t);
+      report.energy_seconds += step_watch.seconds();
     };
     evaluate(u, current);
     auto max_error = [](const internal::Conformal_evaluation& e) {
@@ -317,9 +316,9 @@ public:
       // A new factorization, with a growing diagonal shift should it fail.
       for(int attempt = 0; !solved; ++attempt)
       {
-        const auto t = Clock::now();
+        const internal::Stopwatch factorization_watch;
         system.factorize(traits_, current.edge_weight, attempt, own_factorizations);
-        report.factorization_seconds += seconds_since(t);
+        report.factorization_seconds += factorization_watch.seconds();
         if(!system.factorized) fail(report, error, "the Hessian could not be factorized");
         const Pcg_result r =
           system.conjugate_gradients(traits_, current.edge_weight, rhs, residual_target, max_refinements, false, direction);
@@ -388,7 +387,7 @@ public:
       report.symbolic_analyses = own_factorizations; // the traits recompute everything
       report.factorizations = own_factorizations;
     }
-    report.seconds = seconds_since(start);
+    report.seconds = watch.seconds();
     return report;
   }
 

@@ -6,12 +6,12 @@
 
 #include <CGAL/Quasiisothermic_layout/Energy_sum.h>
 #include <CGAL/Quasiisothermic_layout/Sparse_cholesky_solver_traits.h>
+#include <CGAL/Quasiisothermic_layout/internal/Stopwatch.h>
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <deque>
@@ -303,7 +303,7 @@ public:
   /// `energy` are as given on return (the decayed ones are in the report).
   Report operator()(Energy_sum& energy, Eigen::VectorXd& x)
   {
-    const auto start = std::chrono::steady_clock::now();
+    const internal::Stopwatch watch;
     Report report;
     report.term_energy_history.resize(energy.number_of_terms());
     for(std::size_t t = 0; t < energy.number_of_terms(); ++t) report.term_names.push_back(energy.name(t));
@@ -314,7 +314,7 @@ public:
       lbfgs(energy, x, report);
     else
       levenberg_marquardt(energy, x, report);
-    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    report.seconds = watch.seconds();
     return report;
   }
 

@@ -12,6 +12,7 @@
 #include <CGAL/Quasiisothermic_layout/internal/corner_table.h>
 #include <CGAL/Quasiisothermic_layout/internal/intrinsic_delaunay.h>
 #include <CGAL/Quasiisothermic_layout/internal/line_angles.h>
+#include <CGAL/Quasiisothermic_layout/internal/Stopwatch.h>
 
 #include <CGAL/Named_function_parameters.h>
 #include <CGAL/boost/graph/named_params_helper.h>
@@ -21,7 +22,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <deque>
@@ -281,7 +281,7 @@ public:
     std::vector<char> cut(ne, 0), avoid(ne, 0);
     internal::Intrinsic_triangulation input_triangulation(mesh, log_length, cut);
     internal::Intrinsic_triangulation triangulation = input_triangulation;
-    const auto start = std::chrono::steady_clock::now();
+    const internal::Stopwatch flip_watch;
     for(int attempt = 0;; ++attempt)
     {
       report.seam_edges = internal::compute_cut_graph_avoiding(tm, cones, boost::make_iterator_property_map(cut.begin(), eim),
@@ -327,7 +327,7 @@ public:
     {
       report.conformal.solver += (report.conformal.solver.empty() ? "" : ", then ");
       report.conformal.solver += "intrinsic Delaunay (Ptolemy flips)";
-      report.conformal.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      report.conformal.seconds += flip_watch.seconds();
     }
     double mean_u = 0;
     for(double x : u) mean_u += x / double(n);

@@ -7,6 +7,7 @@
 #include <CGAL/Quasiisothermic_layout/Cone.h>
 #include <CGAL/Quasiisothermic_layout/boundary_angles.h>
 #include <CGAL/Quasiisothermic_layout/internal/line_angles.h>
+#include <CGAL/Quasiisothermic_layout/internal/Union_find.h>
 #include <CGAL/Quasiisothermic_layout/internal/line_field_connection.h>
 
 #include <CGAL/Named_function_parameters.h>
@@ -25,9 +26,7 @@
 #include <cmath>
 #include <complex>
 #include <cstddef>
-#include <functional>
 #include <limits>
-#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -650,17 +649,15 @@ detect_curvature_line_cones(const TriangleMesh& tm, VertexCurvatureMap kmax, Ver
     if(a.twice_index[v] != 0) singular.push_back(int(v));
   std::vector<int> position(nv, -1);
   for(std::size_t k = 0; k < singular.size(); ++k) position[singular[k]] = int(k);
-  std::vector<int> parent(singular.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  std::function<int(int)> find = [&](int k) { return parent[k] == k ? k : parent[k] = find(parent[k]); };
+  internal::Union_find clustering(singular.size());
   internal::Edge_path_distances<TriangleMesh> paths(c);
   const double radius = settings.cancellation_radius * c.mean_edge_length;
   if(radius > 0)
     for(std::size_t k = 0; k < singular.size(); ++k)
       for(int w : paths.run({singular[k]}, radius))
-        if(position[w] >= 0) parent[find(position[w])] = find(int(k));
+        if(position[w] >= 0) clustering.unite(position[w], int(k));
   std::vector<std::vector<int>> clusters(singular.size());
-  for(std::size_t k = 0; k < singular.size(); ++k) clusters[find(int(k))].push_back(singular[k]);
+  for(std::size_t k = 0; k < singular.size(); ++k) clusters[std::size_t(clustering.find(int(k)))].push_back(singular[k]);
 
   std::vector<char> is_cone(nv, 0);
   std::vector<int> cone_sign(nv, 0);

@@ -4,11 +4,13 @@
 #ifndef CGAL_QUASIISOTHERMIC_LAYOUT_EXTRACT_QUAD_MESH_H
 #define CGAL_QUASIISOTHERMIC_LAYOUT_EXTRACT_QUAD_MESH_H
 
+#include <CGAL/Quasiisothermic_layout/internal/constants.h>
 #include <CGAL/Quasiisothermic_layout/internal/quad_extraction/cell_faces.h>
 #include <CGAL/Quasiisothermic_layout/internal/quad_extraction/grid_overlay.h>
 #include <CGAL/Quasiisothermic_layout/internal/quad_extraction/lifting.h>
 #include <CGAL/Quasiisothermic_layout/internal/quad_extraction/panel_border.h>
 #include <CGAL/Quasiisothermic_layout/internal/quad_extraction/seamless_layout.h>
+#include <CGAL/Quasiisothermic_layout/internal/Stopwatch.h>
 
 #include <CGAL/Named_function_parameters.h>
 #include <CGAL/boost/graph/Euler_operations.h>
@@ -20,7 +22,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <map>
@@ -234,12 +235,12 @@ Layout_mesh make_layout_mesh(const TriangleMesh& tm, HalfedgeUvMap uv,
 }
 
 /// Rewrites the faces at the border as straight-edged panels (`Border_panels::straight`).
-/// `find`/`representative`: the vertex merge of the extraction, extended by the collapses.
-template <class Find, class Report>
+/// `merged`: the vertex merge of the extraction, extended by the collapses.
+template <class Report>
 void straighten_border_panels(const Layout_mesh& mesh, const Seamless_layout& layout, const Grid_overlay& overlay,
                               const Cell_faces& cells, const std::vector<std::array<double, 3>>& point,
                               const std::vector<std::array<double, 3>>& position, const Quad_extraction_options& options,
-                              Find& find, std::vector<int>& representative, std::vector<std::vector<int>>& face_corners,
+                              internal::Union_find& merged, std::vector<std::vector<int>>& face_corners,
                               std::vector<char>& face_trimmed, std::vector<int>& output_face_of_cell, Report& report)
 {
   if(!(options.border_chord_tolerance >= 0) || !(options.min_border_edge >= 0))
@@ -260,7 +261,7 @@ void straighten_border_panels(const Layout_mesh& mesh, const Seamless_layout& la
     if(!(uv_length > 0) || !(length > 0)) continue;
     const double ratio = length / uv_length;
     auto add = [&](int id) {
-      const std::size_t r = std::size_t(find(id));
+      const std::size_t r = std::size_t(merged.find(id));
       scale[r] += ratio;
       weight[r] += 1;
     };
@@ -292,7 +293,7 @@ void straighten_border_panels(const Layout_mesh& mesh, const Seamless_layout& la
     }
   }
   for(std::size_t id = 0; id < n_overlay; ++id)
-    if(collapsed_into[id] >= 0) representative[id] = collapsed_into[id];
+    if(collapsed_into[id] >= 0) merged.attach(int(id), collapsed_into[id]);
 
   // Drop the removed faces.
   std::vector<int> new_index(face_corners.size(), -1);
@@ -378,7 +379,7 @@ extract_quad_mesh(const TriangleMesh& tm, HalfedgeUvMap uv, VertexLogScaleMap lo
   using out_vertex = typename boost::graph_traits<PolygonMesh>::vertex_descriptor;
   using out_face = typename boost::graph_traits<PolygonMesh>::face_descriptor;
 
-  const auto start = std::chrono::steady_clock::now();
+  const internal::Stopwatch watch;
   const auto vpm = choose_parameter(get_parameter(np_in, internal_np::vertex_point), get_const_property_map(vertex_point, tm));
   auto vpm_out = choose_parameter(get_parameter(np_out, internal_np::vertex_point), get_property_map(vertex_point, quads));
   using Out_point = typename boost::property_traits<decltype(vpm_out)>::value_type;
@@ -459,22 +460,17 @@ extract_quad_mesh(const TriangleMesh& tm, HalfedgeUvMap uv, VertexLogScaleMap lo
     options.merge_tolerance * total_length / double(std::max<std::size_t>(1, cells.corners.size()));
   // The representative of a merged group: a grid point before an input vertex before a crossing.
   auto rank = [&](int id) { return cells.grid_point[std::size_t(id)] ? 0 : (std::size_t(id) < nv ? 1 : 2); };
-  std::vector<int> representative(n_overlay);
-  for(std::size_t i = 0; i < n_overlay; ++i) representative[i] = int(i);
-  auto find = [&](int x) {
-    while(representative[std::size_t(x)] != x) x = representative[std::size_t(x)] = representative[std::size_t(representative[std::size_t(x)])];
-    return x;
-  };
+  internal::Union_find merged(n_overlay);
   for(std::size_t f = 0; f < n_cell_faces; ++f)
     for(int i = cells.face_begin[f]; i < cells.face_begin[f + 1]; ++i)
     {
       const int j = i + 1 == cells.face_begin[f + 1] ? cells.face_begin[f] : i + 1;
       const int a = cells.corners[std::size_t(i)], b = cells.corners[std::size_t(j)];
       if(length(a, b) > threshold) continue;
-      int ra = find(a), rb = find(b);
+      int ra = merged.find(a), rb = merged.find(b);
       if(ra == rb) continue;
       if(std::make_pair(rank(rb), rb) < std::make_pair(rank(ra), ra)) std::swap(ra, rb);
-      representative[std::size_t(rb)] = ra;
+      merged.attach(rb, ra);
       ++report.merged_vertices;
     }
 
@@ -492,7 +488,7 @@ extract_quad_mesh(const TriangleMesh& tm, HalfedgeUvMap uv, VertexLogScaleMap lo
     corners.clear();
     for(int i = cells.face_begin[f]; i < cells.face_begin[f + 1]; ++i)
     {
-      const int r = find(cells.corners[std::size_t(i)]);
+      const int r = merged.find(cells.corners[std::size_t(i)]);
       if(corners.empty() || corners.back() != r) corners.push_back(r);
     }
     while(corners.size() > 1 && corners.front() == corners.back()) corners.pop_back();
@@ -520,7 +516,7 @@ extract_quad_mesh(const TriangleMesh& tm, HalfedgeUvMap uv, VertexLogScaleMap lo
   }
 
   if(options.border == Border_panels::straight)
-    straighten_border_panels(mesh, layout, overlay, cells, point, position, options, find, representative,
+    straighten_border_panels(mesh, layout, overlay, cells, point, position, options, merged,
                              face_corners, face_trimmed, output_face_of_cell, report);
 
   // Border vertices of the output: ends of edges with one face.
@@ -593,8 +589,8 @@ extract_quad_mesh(const TriangleMesh& tm, HalfedgeUvMap uv, VertexLogScaleMap lo
   {
     Quad_mesh_cone<vertex_descriptor> cone;
     cone.vertex = vertex_handles[std::size_t(c.vertex)];
-    cone.curvature_over_pi = 0.5 * std::round((2 * 3.14159265358979323846 - c.angle_sum) / (0.5 * 3.14159265358979323846));
-    const int r = find(c.vertex);
+    cone.curvature_over_pi = 0.5 * std::round((2 * internal::pi - c.angle_sum) / (0.5 * internal::pi));
+    const int r = merged.find(c.vertex);
     if(incident_faces[std::size_t(r)] > 0)
     {
       cone.is_quad_mesh_vertex = true;
@@ -613,7 +609,7 @@ extract_quad_mesh(const TriangleMesh& tm, HalfedgeUvMap uv, VertexLogScaleMap lo
     }
     report.cones.push_back(cone);
   }
-  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.seconds = watch.seconds();
   return report;
 }
 

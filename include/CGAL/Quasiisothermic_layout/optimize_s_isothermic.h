@@ -9,6 +9,7 @@
 #include <CGAL/Quasiisothermic_layout/Least_squares_optimizer.h>
 #include <CGAL/Quasiisothermic_layout/S_isothermic_energies.h>
 #include <CGAL/Quasiisothermic_layout/incircles.h>
+#include <CGAL/Quasiisothermic_layout/internal/Stopwatch.h>
 #include <CGAL/Quasiisothermic_layout/internal/s_isothermic_geometry.h>
 
 #include <CGAL/Named_function_parameters.h>
@@ -22,7 +23,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -293,7 +293,7 @@ S_isothermic_report optimize_s_isothermic(PolygonMesh& pm, const TriangleMesh& r
   using Traits = typename GetGeomTraits<PolygonMesh, NamedParameters1>::type;
   using Point = typename boost::property_traits<
     typename GetVertexPointMap<PolygonMesh, NamedParameters1>::type>::value_type;
-  const auto start = std::chrono::steady_clock::now();
+  const internal::Stopwatch watch;
   const auto vpm = choose_parameter(get_parameter(np_pm, internal_np::vertex_point), get_property_map(vertex_point, pm));
   const auto vim = CGAL::get_initialized_vertex_index_map(pm, np_pm);
   const auto rpm = choose_parameter(get_parameter(np_reference, internal_np::vertex_point),
@@ -394,7 +394,7 @@ S_isothermic_report optimize_s_isothermic(PolygonMesh& pm, const TriangleMesh& r
   report.after = measure_s_isothermic_residuals(pm, np_positions);
   report.max_distance_after = max_distance(x);
   report.faces_with_incircle = compute_incircles(pm, options.incircle_tolerance, np_positions).size();
-  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.seconds = watch.seconds();
   return report;
 }
 

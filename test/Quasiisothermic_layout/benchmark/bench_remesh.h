@@ -124,7 +124,7 @@ inline Measurement conformal_solve(const Mesh& input, const Reference_surfaces::
     auto length = mesh.add_property_map<Mesh::Edge_index, double>("e:length").first;
     for(auto e : mesh.edges())
       length[e] = std::sqrt(CGAL::squared_distance(mesh.point(mesh.vertex(e, 0)), mesh.point(mesh.vertex(e, 1))));
-    auto target = mesh.add_property_map<Mesh::Vertex_index, double>("v:target", 2 * 3.14159265358979323846).first;
+    auto target = mesh.add_property_map<Mesh::Vertex_index, double>("v:target", 2 * CGAL::Quasiisothermic_layout::internal::pi).first;
     QL::compute_boundary_angles(mesh, alpha, target);
     auto u = mesh.add_property_map<Mesh::Vertex_index, double>("v:u", 0.0).first;
     QL::Discrete_conformal_map_solver<Mesh> solver;

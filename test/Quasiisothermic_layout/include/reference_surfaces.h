@@ -13,6 +13,8 @@
 #ifndef QISO_TEST_REFERENCE_SURFACES_H
 #define QISO_TEST_REFERENCE_SURFACES_H
 
+#include <CGAL/Quasiisothermic_layout/internal/constants.h>
+
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
@@ -38,7 +40,7 @@ namespace Reference_surfaces {
 
 using Vec2 = Eigen::Vector2d;
 using Vec3 = Eigen::Vector3d;
-constexpr double pi = 3.14159265358979323846;
+constexpr double pi = CGAL::Quasiisothermic_layout::internal::pi;
 
 // ---------------------------------------------------------------------------------------
 // Second-order forward-mode jets in two variables, so that every chart is written once

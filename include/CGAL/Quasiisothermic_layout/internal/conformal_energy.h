@@ -17,6 +17,7 @@
 #ifndef CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_CONFORMAL_ENERGY_H
 #define CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_CONFORMAL_ENERGY_H
 
+#include <CGAL/Quasiisothermic_layout/internal/constants.h>
 #include <CGAL/Quasiisothermic_layout/internal/lobachevsky.h>
 
 #ifdef CGAL_LINKED_WITH_TBB
@@ -46,7 +47,7 @@ namespace internal {
 inline bool triangle_angles_from_lengths(const std::array<double, 3>& l, std::array<double, 3>& angle,
                                          std::array<double, 3>& cot)
 {
-  const double pi = 3.14159265358979323846;
+  const double pi = internal::pi;
   // Sort x >= y >= z and form Kahan's accurately rounded factors of Heron's formula:
   // P = x+y+z, A = -x+y+z, B = x-y+z, C = x+y-z.
   int ix = 0, iy = 1, iz = 2;
@@ -166,7 +167,7 @@ public:
   /// Energy, gradient and (when `weights`) the cotangent weights at u.
   void evaluate(const std::vector<double>& u, Conformal_evaluation& out, bool weights) const
   {
-    const double pi = 3.14159265358979323846;
+    const double pi = internal::pi;
     const std::size_t n = target_.size(), faces = corner_vertex_.size();
     corner_angle_.resize(3 * faces);
     if(weights) corner_half_cot_.resize(3 * faces);
@@ -256,7 +257,7 @@ public:
   /// a few roundings of pi each.
   std::vector<double> angle_error_round_off_bounds(const std::vector<double>& u) const
   {
-    const double eps = std::numeric_limits<double>::epsilon(), pi = 3.14159265358979323846;
+    const double eps = std::numeric_limits<double>::epsilon(), pi = internal::pi;
     const std::size_t n = target_.size(), faces = corner_vertex_.size();
     std::vector<double> face_bound(faces), bound(n);
     for_each_conformal_block((faces + block_size - 1) / block_size, [&](std::size_t b) {

@@ -9,6 +9,7 @@
 #define CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_CURVATURE_ESTIMATION_H
 
 #include <CGAL/Quasiisothermic_layout/internal/Local_jet_fit.h>
+#include <CGAL/Quasiisothermic_layout/internal/Stopwatch.h>
 #include <CGAL/Quasiisothermic_layout/principal_curvature_types.h>
 
 #include <CGAL/boost/graph/properties.h>
@@ -19,7 +20,6 @@
 
 #include <boost/graph/graph_traits.hpp>
 
-#include <chrono>
 #include <cstddef>
 #include <type_traits>
 #include <vector>
@@ -91,17 +91,6 @@ void write_frames(const TriangleMesh& tm, VertexIndexMap vim, const std::vector<
     put(dmin, v, to_vector<Vector_3>(f.dmin));
   }
 }
-
-/// Wall-clock seconds since construction.
-class Stopwatch
-{
-public:
-  Stopwatch() : start_(std::chrono::steady_clock::now()) {}
-  double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
-
-private:
-  std::chrono::steady_clock::time_point start_;
-};
 
 } // namespace internal
 } // namespace Quasiisothermic_layout

@@ -20,6 +20,7 @@
 #ifndef CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_INTRINSIC_DELAUNAY_H
 #define CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_INTRINSIC_DELAUNAY_H
 
+#include <CGAL/Quasiisothermic_layout/internal/constants.h>
 #include <CGAL/Quasiisothermic_layout/internal/conformal_energy.h>
 #include <CGAL/Quasiisothermic_layout/internal/lobachevsky.h>
 
@@ -118,7 +119,7 @@ struct Intrinsic_triangulation
   /// Returns the number of flips; throws when they do not end within a generous bound.
   std::size_t make_delaunay(const std::vector<double>& u)
   {
-    const double pi = 3.14159265358979323846;
+    const double pi = internal::pi;
     std::vector<char> queued(number_of_edges(), 1);
     std::deque<int> queue;
     for(std::size_t e = 0; e < number_of_edges(); ++e) queue.push_back(int(e));
@@ -236,7 +237,7 @@ private:
 inline void evaluate_intrinsic_energy(const Intrinsic_triangulation& tri, const std::vector<double>& target,
                                       const std::vector<double>& u, Conformal_evaluation& out)
 {
-  const double pi = 3.14159265358979323846;
+  const double pi = internal::pi;
   out.gradient.assign(target.begin(), target.end());
   out.edge_weight.assign(tri.number_of_edges(), 0.0);
   out.degenerate_triangles = 0;

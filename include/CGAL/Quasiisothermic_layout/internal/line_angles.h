@@ -6,6 +6,8 @@
 #ifndef CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_LINE_ANGLES_H
 #define CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_LINE_ANGLES_H
 
+#include <CGAL/Quasiisothermic_layout/internal/constants.h>
+
 #include <CGAL/number_utils.h>
 
 #include <cmath>
@@ -13,8 +15,6 @@
 namespace CGAL {
 namespace Quasiisothermic_layout {
 namespace internal {
-
-constexpr double pi = 3.14159265358979323846;
 
 /// The representative of `a` modulo pi in (-pi/2, pi/2].
 inline double wrap_to_half_pi(double a)

@@ -7,6 +7,8 @@
 #ifndef CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_LOBACHEVSKY_H
 #define CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_LOBACHEVSKY_H
 
+#include <CGAL/Quasiisothermic_layout/internal/constants.h>
+
 #include <array>
 #include <cmath>
 
@@ -40,7 +42,7 @@ struct Lobachevsky_series
   std::array<double, terms> c{};
   Lobachevsky_series()
   {
-    const double pi = 3.14159265358979323846;
+    const double pi = internal::pi;
     double pi_power = 1;
     for(int k = 1; k <= terms; ++k)
     {
@@ -54,7 +56,7 @@ struct Lobachevsky_series
 inline double lobachevsky(double x)
 {
   static const Lobachevsky_series series;
-  const double pi = 3.14159265358979323846;
+  const double pi = internal::pi;
   // Reduce to (-pi/2, pi/2], then to [0, pi/2] by oddness.
   double y = x - pi * std::round(x / pi);
   double sign = 1;

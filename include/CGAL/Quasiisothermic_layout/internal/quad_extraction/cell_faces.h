@@ -13,6 +13,7 @@
 #ifndef CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_QUAD_EXTRACTION_CELL_FACES_H
 #define CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_QUAD_EXTRACTION_CELL_FACES_H
 
+#include <CGAL/Quasiisothermic_layout/internal/Union_find.h>
 #include <CGAL/Quasiisothermic_layout/internal/quad_extraction/grid_overlay.h>
 
 #include <numeric>
@@ -23,30 +24,6 @@ namespace CGAL {
 namespace Quasiisothermic_layout {
 namespace internal {
 namespace quad_extraction {
-
-class Union_find
-{
-public:
-  explicit Union_find(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
-  int find(int x)
-  {
-    while(parent_[std::size_t(x)] != x)
-    {
-      parent_[std::size_t(x)] = parent_[std::size_t(parent_[std::size_t(x)])];
-      x = parent_[std::size_t(x)];
-    }
-    return x;
-  }
-  void unite(int a, int b)
-  {
-    a = find(a);
-    b = find(b);
-    if(a != b) parent_[std::size_t(std::max(a, b))] = std::min(a, b);
-  }
-
-private:
-  std::vector<int> parent_;
-};
 
 /// The faces of the quad mesh as cycles of overlay vertex ids.
 struct Cell_faces

@@ -17,6 +17,8 @@
 #ifndef CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_QUAD_EXTRACTION_SEAMLESS_LAYOUT_H
 #define CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_QUAD_EXTRACTION_SEAMLESS_LAYOUT_H
 
+#include <CGAL/Quasiisothermic_layout/internal/constants.h>
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
@@ -235,7 +237,7 @@ inline Seamless_layout make_seamless(const Layout_mesh& mesh, double tolerance, 
     {
       const double df[2] = {bf[0] - af[0], bf[1] - af[1]}, dg[2] = {bg[0] - ag[0], bg[1] - ag[1]};
       const double turn = std::atan2(df[0] * dg[1] - df[1] * dg[0], df[0] * dg[0] + df[1] * dg[1]);
-      T.quarter_turns = int(std::lround(turn / (0.5 * 3.14159265358979323846))) & 3;
+      T.quarter_turns = int(std::lround(turn / (0.5 * pi))) & 3;
       const Uv r = Grid_transform::rotate(af, T.quarter_turns);
       T.t = {{std::round(ag[0] - r[0]), std::round(ag[1] - r[1])}};
       const double residual = std::max(distance(T.apply(af), ag), distance(T.apply(bf), bg));
