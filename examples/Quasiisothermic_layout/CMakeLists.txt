@@ -3,7 +3,7 @@
 # qiso_add_example(NAME): builds NAME.cpp and runs it as a test on its default input.
 function(qiso_add_example name)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE Quasiisothermic_layout)
+  target_link_libraries(${name} PRIVATE qiso_program_settings)
   target_compile_definitions(${name} PRIVATE QISO_EXAMPLE_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   if(QISO_BUILD_TESTS)
     add_test(NAME example_${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

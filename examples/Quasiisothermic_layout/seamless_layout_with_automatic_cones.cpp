@@ -1,10 +1,11 @@
 // Copyright (c) 2026 The Quasiisothermic_layout authors.
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
-// Automatic cones and the seamless integer-grid layout: the singularities of the maximal
-// curvature line field become cones of curvature +-pi, with the total that the boundary
-// angles ask for, the +pi ones on vertices inserted at their umbilics; the quasiisothermic parameterization is then corrected so that the
-// integer grid continues across every cut.
+// Automatic cones and the seamless integer-grid layout, step by step: the singularities of
+// the maximal curvature line field become cones of curvature +-pi, with the total that the
+// boundary angles ask for, the +pi ones on vertices inserted at their umbilics; the
+// quasiisothermic parameterization is then corrected so that the integer grid continues
+// across every cut. (Quasiisothermic_mesh_layout does all of this, and more, in one call.)
 //
 //   seamless_layout_with_automatic_cones [mesh.off [layout.obj]]
 //
@@ -18,6 +19,7 @@
 #include <CGAL/Quasiisothermic_layout/boundary_angles.h>
 #include <CGAL/Quasiisothermic_layout/curvature_line_angles.h>
 #include <CGAL/Quasiisothermic_layout/curvature_line_singularities.h>
+#include <CGAL/Quasiisothermic_layout/interpolate_principal_curvatures.h>
 #include <CGAL/Quasiisothermic_layout/modulus.h>
 #include <CGAL/Quasiisothermic_layout/place_cones_at_umbilics.h>
 #include <CGAL/Quasiisothermic_layout/principal_curvatures.h>
@@ -63,17 +65,10 @@ int main(int argc, char** argv)
             << " pi; the curvature line field has " << detected.field.singularities.size() << " singularities\n";
 
   // Each +pi cone onto a vertex inserted at its located umbilic (the surface does not change);
-  // a new vertex takes its curvature data from the nearest corner of its triangle.
+  // a new vertex takes its curvature data from the corners of its triangle.
   std::vector<QL::Cone<vertex_descriptor>> cones = detected.cones;
   const auto placed = QL::place_cones_at_umbilics(mesh, cones, detected.umbilics);
-  for(const auto& inserted : placed.inserted)
-  {
-    const auto k = std::max_element(inserted.weights.begin(), inserted.weights.end()) - inserted.weights.begin();
-    const vertex_descriptor corner = inserted.corners[std::size_t(k)];
-    kmax[inserted.vertex] = kmax[corner];
-    kmin[inserted.vertex] = kmin[corner];
-    dmax[inserted.vertex] = dmax[corner];
-  }
+  QL::interpolate_principal_curvatures(placed.inserted, kmax, kmin, dmax, dmin);
   QL::compute_curvature_line_angles(mesh, dmax, alpha); // the new edges get theirs
   for(const auto& c : cones)
     std::cout << "  cone at vertex " << std::size_t(c.vertex) << ", curvature " << c.curvature_over_pi << " pi\n";

@@ -1,18 +1,16 @@
 // Copyright (c) 2026 The Quasiisothermic_layout authors.
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
-// The pictures qiso writes into OUTDIR: layout.svg and modulus.svg after the layout stage,
-// s_isothermic.svg and convergence.svg after the optimize stage. They gather plain data
-// from the pipeline's meshes and property maps and draw it with svg.h.
+// The pictures qiso writes into OUTDIR: layout.svg and modulus.svg of the layout stage,
+// s_isothermic.svg and convergence.svg of the optimize stage. They gather plain data from
+// the results of the package's pipeline and draw it with svg.h.
 
 #ifndef QISO_FIGURES_H
 #define QISO_FIGURES_H
 
-#include "pipeline.h"
+#include "layout.h"
+#include "output_files.h"
 #include "svg.h"
-
-#include <CGAL/Quasiisothermic_layout/modulus.h>
-#include <CGAL/Quasiisothermic_layout/optimize_s_isothermic.h>
 
 #include <CGAL/boost/graph/iterator.h>
 
@@ -64,19 +62,19 @@ inline svg::View input_view(const Mesh& mesh)
 
 /// Writes layout.svg (the parameter domain with the integer grid, the faint triangles, the
 /// boundary, the cuts and the cones) and modulus.svg (the histogram of the modulus Q and
-/// Q per edge on the mesh) from the maps "h:uv" and "e:seam", p.cones, and the modulus as
-/// the layout stage computed it: `q` per edge (by edge index) and its statistics `stats`.
-inline void write_layout_figures(const Pipeline& p, Output_files& out, const std::vector<double>& q,
-                                 const CGAL::Quasiisothermic_layout::Modulus_statistics& stats)
+/// Q per edge on the mesh) of the layout stage's results; `mean_edge_length` is the input's.
+inline void write_layout_figures(Output_files& out, const Layout& result, const std::string& input_path,
+                                 double mean_edge_length)
 {
-  const Mesh& mesh = p.input.mesh;
-  const auto [uv, have_uv] = mesh.property_map<Mesh::Halfedge_index, Kernel::Point_2>("h:uv");
-  if(!have_uv) throw std::runtime_error("the layout figures need 'h:uv'");
-  const auto seam_map = mesh.property_map<Mesh::Edge_index, bool>("e:seam");
-  const auto seam = seam_map.first;
-  const bool have_seam = seam_map.second;
-  auto is_cut = [&](Mesh::Edge_index e) { return mesh.is_border(e) || (have_seam && seam[e]); };
-  const std::string name = internal::file_name(p.input.path);
+  const Mesh& mesh = result.mesh();
+  const auto uv_map = result.uv();
+  const auto seam_map = result.seams();
+  const auto modulus_map = result.modulus();
+  auto uv = [&](Mesh::Halfedge_index h) { return get(uv_map, h); };
+  auto is_cut = [&](Mesh::Edge_index e) { return mesh.is_border(e) || get(seam_map, e); };
+  const auto& cones = result.cones();
+  const QL::Modulus_statistics& stats = result.report().modulus;
+  const std::string name = internal::file_name(input_path);
 
   // The parameter domain.
   svg::Layout_figure layout;
@@ -84,7 +82,7 @@ inline void write_layout_figures(const Pipeline& p, Output_files& out, const std
   for(Mesh::Face_index f : mesh.faces())
   {
     const Mesh::Halfedge_index h0 = mesh.halfedge(f), h1 = mesh.next(h0), h2 = mesh.next(h1);
-    const std::array<svg::Vec2, 3> t{internal::to_vec2(uv[h0]), internal::to_vec2(uv[h1]), internal::to_vec2(uv[h2])};
+    const std::array<svg::Vec2, 3> t{internal::to_vec2(uv(h0)), internal::to_vec2(uv(h1)), internal::to_vec2(uv(h2))};
     const double a = 0.5 * ((t[1] - t[0]).x() * (t[2] - t[0]).y() - (t[1] - t[0]).y() * (t[2] - t[0]).x());
     uv_area += std::abs(a);
     surface_area += std::sqrt(CGAL::squared_area(mesh.point(mesh.target(h0)), mesh.point(mesh.target(h1)),
@@ -98,7 +96,7 @@ inline void write_layout_figures(const Pipeline& p, Output_files& out, const std
     for(Mesh::Halfedge_index h : {mesh.halfedge(e), mesh.opposite(mesh.halfedge(e))})
     {
       if(mesh.is_border(h)) continue;
-      const std::array<svg::Vec2, 2> segment{internal::to_vec2(uv[mesh.prev(h)]), internal::to_vec2(uv[h])};
+      const std::array<svg::Vec2, 2> segment{internal::to_vec2(uv(mesh.prev(h))), internal::to_vec2(uv(h))};
       (mesh.is_border(e) ? layout.boundary : layout.seams).push_back(segment);
     }
   }
@@ -113,7 +111,7 @@ inline void write_layout_figures(const Pipeline& p, Output_files& out, const std
       while(!visited[std::size_t(h)])
       {
         visited[std::size_t(h)] = 1;
-        loop.push_back(internal::to_vec2(uv[h]));
+        loop.push_back(internal::to_vec2(uv(h)));
         Mesh::Halfedge_index g = mesh.next(h);
         std::size_t guard = 0;
         while(!is_cut(mesh.edge(g)) && guard++ < mesh.number_of_halfedges()) g = mesh.next(mesh.opposite(g));
@@ -122,13 +120,13 @@ inline void write_layout_figures(const Pipeline& p, Output_files& out, const std
       layout.domain.push_back(std::move(loop));
     }
   }
-  for(const auto& cone : p.cones)
+  for(const auto& cone : cones)
   {
     std::vector<svg::Vec2> copies;
     for(Mesh::Halfedge_index h : halfedges_around_target(mesh.halfedge(cone.vertex), mesh))
     {
       if(mesh.is_border(h)) continue;
-      const svg::Vec2 q = internal::to_vec2(uv[h]);
+      const svg::Vec2 q = internal::to_vec2(uv(h));
       bool known = false;
       for(const svg::Vec2& c : copies) known = known || (c - q).norm() < 1e-6 * std::max(1.0, q.norm());
       if(!known) copies.push_back(q);
@@ -139,10 +137,10 @@ inline void write_layout_figures(const Pipeline& p, Output_files& out, const std
   std::size_t flipped = 0;
   for(char f : layout.flipped) flipped += f ? 1 : 0;
   layout.title = "Parameter domain of " + name;
-  layout.subtitle = std::to_string(mesh.number_of_faces()) + " triangles, " + std::to_string(p.cones.size()) +
-                    (p.cones.size() == 1 ? " cone, " : " cones, ") + internal::format("%.0f", uv_area) +
+  layout.subtitle = std::to_string(mesh.number_of_faces()) + " triangles, " + std::to_string(cones.size()) +
+                    (cones.size() == 1 ? " cone, " : " cones, ") + internal::format("%.0f", uv_area) +
                     " grid cells of side " + internal::format("%.4g", spacing) + " (" +
-                    internal::format("%.3g", p.mean_edge_length > 0 ? spacing / p.mean_edge_length : 0) +
+                    internal::format("%.3g", mean_edge_length > 0 ? spacing / mean_edge_length : 0) +
                     " mean edge lengths)" + (flipped ? ", " + std::to_string(flipped) + " flipped triangles" : "");
   out.write("layout.svg", [&](std::ostream& os) { svg::write_layout_svg(os, layout); });
 
@@ -158,7 +156,7 @@ inline void write_layout_figures(const Pipeline& p, Output_files& out, const std
   }
   for(Mesh::Edge_index e : mesh.edges())
   {
-    modulus.modulus.push_back(q[std::size_t(e)]);
+    modulus.modulus.push_back(get(modulus_map, e));
     modulus.edges.push_back({internal::to_vec3(mesh.point(mesh.vertex(e, 0))), internal::to_vec3(mesh.point(mesh.vertex(e, 1)))});
     modulus.boundary_edge.push_back(mesh.is_border(e));
     std::array<long, 2> sides{-1, -1};
@@ -193,16 +191,13 @@ inline void write_layout_figures(const Pipeline& p, Output_files& out, const std
 }
 
 /// Writes s_isothermic.svg (the optimised panels, shaded, with their incircles) and
-/// convergence.svg (the energies per iteration) for the optimize stage's result
-/// p.s_isothermic, its report and its incircles (face, Face_incircle pairs). The energy of
-/// every term per iteration, which convergence.svg plots, also goes into the report as
-/// "s_isothermic"/"term_energy_history".
-template <class Incircles>
-void write_optimize_figures(Pipeline& p, Output_files& out, const CGAL::Quasiisothermic_layout::S_isothermic_report& report,
-                            const Incircles& incircles)
+/// convergence.svg (the energies per iteration) of the optimize stage's results.
+inline void write_optimize_figures(Output_files& out, const Layout& result, const std::string& input_path)
 {
-  const Mesh& m = p.s_isothermic;
-  const std::string name = internal::file_name(p.input.path);
+  const Mesh& m = result.s_isothermic_mesh();
+  const QL::S_isothermic_report& report = result.report().s_isothermic;
+  const auto& incircles = result.incircles();
+  const std::string name = internal::file_name(input_path);
 
   svg::Panels_figure panels;
   std::vector<std::size_t> position(m.number_of_faces() + m.number_of_removed_faces(), 0);
@@ -216,9 +211,9 @@ void write_optimize_figures(Pipeline& p, Output_files& out, const CGAL::Quasiiso
   for(const auto& [f, c] : incircles)
     panels.circles.push_back({position[std::size_t(f)], internal::to_vec3(c.center),
                               svg::Vec3(c.normal.x(), c.normal.y(), c.normal.z()), c.radius});
-  panels.view = internal::input_view(p.input.mesh);
+  panels.view = internal::input_view(result.mesh());
   panels.title = "S-isothermic mesh of " + name;
-  auto worst = [](const CGAL::Quasiisothermic_layout::S_isothermic_residuals& r) {
+  auto worst = [](const QL::S_isothermic_residuals& r) {
     return std::max({r.planarity.max, r.incircle.max, r.touch.max});
   };
   panels.subtitle = std::to_string(report.faces) + " panels (" + std::to_string(report.quads) + " quads), " +
@@ -230,10 +225,6 @@ void write_optimize_figures(Pipeline& p, Output_files& out, const CGAL::Quasiiso
 
   svg::Convergence_figure convergence;
   const auto& o = report.optimization;
-  Json& terms = p.report["s_isothermic"]["term_energy_history"];
-  terms = Json::object();
-  for(std::size_t t = 0; t < o.term_energy_history.size() && t < o.term_names.size(); ++t)
-    terms[o.term_names[t]] = o.term_energy_history[t];
   convergence.series.push_back({"E_S = planarity + incircle + touch", o.constraint_energy_history, true, false, ""});
   convergence.series.push_back({"E, with the fading soft terms", o.energy_history, false, true, ""});
   for(std::size_t t = 0; t < o.term_energy_history.size(); ++t)

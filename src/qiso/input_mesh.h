@@ -24,6 +24,8 @@
 #ifndef QISO_INPUT_MESH_H
 #define QISO_INPUT_MESH_H
 
+#include <CGAL/Quasiisothermic_layout/internal/Union_find.h>
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/OBJ.h>
 #include <CGAL/IO/OFF.h>
@@ -43,7 +45,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <numeric>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -622,24 +623,6 @@ inline bool is_finite(const Point_3& p)
   return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z());
 }
 
-// Union-find over a small set of integers, for the fans around a vertex.
-struct Union_find
-{
-  std::vector<std::size_t> parent;
-  std::size_t find(std::size_t i)
-  {
-    while(parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  }
-  bool unite(std::size_t a, std::size_t b)
-  {
-    a = find(a), b = find(b);
-    if(a == b) return false;
-    parent[a] = b;
-    return true;
-  }
-};
-
 using Polygon = std::vector<std::size_t>;
 
 /// The plain ASCII OFF of large meshes, parsed in one pass without streams: the keyword
@@ -1003,7 +986,7 @@ inline Input_mesh parse_input_mesh(const std::string& content, const std::string
         for(std::size_t k = 0; k < poly.size(); ++k)
           link[fill[poly[k]]++] = {poly[(k + poly.size() - 1) % poly.size()], poly[(k + 1) % poly.size()]};
     }
-    internal::Union_find uf;
+    CGAL::Quasiisothermic_layout::internal::Union_find fans_of_vertex;
     std::vector<std::size_t> neighbours;
     for(std::size_t v = 0; v < mesh_points.size(); ++v)
     {
@@ -1017,14 +1000,13 @@ inline Input_mesh parse_input_mesh(const std::string& content, const std::string
       }
       std::sort(neighbours.begin(), neighbours.end());
       neighbours.erase(std::unique(neighbours.begin(), neighbours.end()), neighbours.end());
-      uf.parent.resize(neighbours.size());
-      std::iota(uf.parent.begin(), uf.parent.end(), std::size_t(0));
+      fans_of_vertex.reset(neighbours.size());
       std::size_t fans = neighbours.size();
       auto local = [&](std::size_t w) {
         return std::size_t(std::lower_bound(neighbours.begin(), neighbours.end(), w) - neighbours.begin());
       };
       for(auto c = corners_begin; c != corners_end; ++c)
-        if(uf.unite(local(c->first), local(c->second))) --fans;
+        if(fans_of_vertex.unite(int(local(c->first)), int(local(c->second)))) --fans;
       if(fans > 1)
         throw Input_error(at + ": vertex " + file_vertex(v) + " is non-manifold (its faces form " +
                           std::to_string(fans) + " fans that meet only at the vertex)");

@@ -1,27 +1,38 @@
 // Copyright (c) 2026 The Quasiisothermic_layout authors.
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
-// qiso: quasiisothermic quad layout of a triangulated disk, from the command line.
-// It reads a mesh, runs the pipeline up to the requested stage, and writes the results
-// and report.json into OUTDIR, all or nothing.
+// qiso: quasiisothermic quad layout of a triangulated disk, from the command line. It
+// reads and checks a mesh, runs the package's pipeline (Quasiisothermic_mesh_layout) up to
+// the requested stage, and writes the results and report.json into OUTDIR, all or nothing.
 
-#include "pipeline.h"
-#include "stages.h"
+#include "cone_file.h"
+#include "input_mesh.h"
+#include "layout.h"
+#include "options.h"
+#include "output_files.h"
+#include "outputs.h"
+#include "progress.h"
+#include "report_json.h"
+
+#include <CGAL/Quasiisothermic_layout/internal/Stopwatch.h>
 
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/bounding_box.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <new>
-#include <thread>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <dlfcn.h>
 
 #ifdef CGAL_LINKED_WITH_TBB
-#include <tbb/global_control.h>
 #include <memory>
+#include <tbb/global_control.h>
 #endif
 
 #ifndef QISO_BUNDLED_MESH
@@ -34,109 +45,74 @@
 namespace qiso {
 namespace {
 
-void describe_input(Pipeline& p)
+using Stopwatch = CGAL::Quasiisothermic_layout::internal::Stopwatch;
+
+Input_description describe(const Input_mesh& input)
 {
-  const Mesh& m = p.input.mesh;
+  const Mesh& m = input.mesh;
+  Input_description d;
   double length = 0;
-  std::size_t border_edges = 0;
   for(auto e : edges(m))
   {
     length += CGAL::Polygon_mesh_processing::edge_length(e, m);
-    if(m.is_border(e)) ++border_edges;
+    if(m.is_border(e)) ++d.boundary_edges;
   }
-  p.mean_edge_length = length / double(m.number_of_edges());
+  d.mean_edge_length = length / double(m.number_of_edges());
   const auto box = CGAL::bbox_3(m.points().begin(), m.points().end());
-  p.bbox_diagonal = std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
+  d.bbox_diagonal = std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
                               CGAL::square(box.zmax() - box.zmin()));
-  if(!(p.mean_edge_length > 0) || !(p.bbox_diagonal > 0))
-    throw Input_error("'" + p.input.path + "' has no extent (all vertices coincide)");
-
-  Json& in = p.report["input"];
-  in["path"] = p.input.path;
-  in["format"] = p.input.format;
-  in["file_vertices"] = p.input.file_vertices;
-  in["vertices"] = m.number_of_vertices();
-  in["file_faces"] = p.input.file_faces;
-  in["triangulated_polygons"] = p.input.triangulated_faces;
-  in["triangles"] = m.number_of_faces();
-  in["edges"] = m.number_of_edges();
-  in["boundary_edges"] = border_edges;
-  in["mean_edge_length"] = p.mean_edge_length;
-  in["bbox_diagonal"] = p.bbox_diagonal;
-  const Input_repairs& r = p.input.repairs;
-  Json& repairs = in["repairs"];
-  repairs["merged_vertices"] = r.merged_vertices;
-  repairs["collapsed_faces"] = r.collapsed_faces;
-  repairs["reoriented_faces"] = r.reoriented_faces;
-  repairs["triangulated_polygons"] = r.triangulated_polygons;
-  repairs["repaired_degenerate_faces"] = r.repaired_degenerate_faces;
-}
-
-void record_options(Pipeline& p)
-{
-  const Options& o = p.options;
-  Json& j = p.report["options"];
-  j["stage"] = stage_name(o.last_stage);
-  j["curvature"] = o.curvature;
-  j["radius"] = o.radius > 0 ? Json(o.radius) : Json("auto");
-  j["cones"] = o.cones;
-  if(o.quads > 0)
-    j["quads"] = o.quads;
-  else
-    j["spacing"] = o.spacing > 0 ? Json(o.spacing) : Json("default");
-  j["border"] = o.border;
-  j["incircles"] = o.incircles;
-  j["threads"] = o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  if(!(d.mean_edge_length > 0) || !(d.bbox_diagonal > 0))
+    throw Input_error("'" + input.path + "' has no extent (all vertices coincide)");
+  return d;
 }
 
 int run(const Options& options)
 {
-  Pipeline p;
-  p.options = options;
-  p.progress = Progress(options.quiet);
-  const std::string path = options.input.empty() ? std::string(QISO_BUNDLED_MESH) : options.input;
-
-  // Refuse a request for a stage this build does not have before any work is done.
-  if(options.stage_given && stage_function(options.last_stage) == nullptr)
-    throw Usage_error(std::string("the ") + stage_name(options.last_stage) +
-                      " stage is not available in this version of qiso");
-
   Output_files out(options.output_directory);
-  Stopwatch total;
-  p.report["qiso"]["version"] = QISO_VERSION;
-  p.progress.begin("reading " + path);
-  Stopwatch reading;
-  p.input = read_input_mesh(path);
-  describe_input(p);
-  record_options(p);
-  p.report["seconds"]["read"] = reading.seconds();
-  p.progress.end(reading.seconds());
+  const Stopwatch total;
+  Json report = Json::object();
+  report["qiso"]["version"] = QISO_VERSION;
+  Progress progress(options.quiet);
 
-  Json stages_run = Json::array();
-  for(int s = 0; s <= int(options.last_stage); ++s)
+  const std::string path = options.input.empty() ? std::string(QISO_BUNDLED_MESH) : options.input;
+  progress.begin("reading " + path);
+  const Stopwatch reading;
+  Input_mesh input = read_input_mesh(path);
+  const Input_description description = describe(input);
+  const QL::Quasiisothermic_layout_options layout_options = qiso::layout_options(options);
+  Layout layout(input.mesh);
+  if(layout_options.cones == QL::Cone_choice::given) layout.set_cones(read_cone_file(options.cones, input));
+  report["input"] = internal::input_json(input, description);
+  report["options"] = internal::options_json(options);
+  report["seconds"]["read"] = reading.seconds();
+  progress.end(reading.seconds());
+
+  Stage_monitor monitor(progress);
+  try
   {
-    const Stage stage = Stage(s);
-    Stage_function run_stage = stage_function(stage);
-    if(!run_stage)
-    {
-      p.report["stages_unavailable"].push_back(stage_name(stage));
-      continue;
-    }
-    p.progress.begin(std::string(stage_name(stage)) + " stage");
-    Stopwatch watch;
-    run_stage(p, out);
-    p.report["seconds"][stage_name(stage)] = watch.seconds();
-    p.report["peak_memory_mib"][stage_name(stage)] = peak_memory_mib();
-    p.progress.end(watch.seconds());
-    stages_run.push_back(stage_name(stage));
+    layout.compute(layout_options, monitor);
   }
-  p.report["stages_run"] = stages_run;
-  p.report["seconds"]["total"] = total.seconds();
-  p.report["peak_memory_mib"]["total"] = peak_memory_mib();
-  for(const std::string& w : p.warnings) p.report["warnings"].push_back(w);
-  out.write("report.json", [&](std::ostream& os) { os << p.report.dump(); });
+  catch(const std::invalid_argument& e) // the mesh is not one the method can take
+  {
+    throw Input_error("'" + path + "': " + e.what());
+  }
+  const Layout_report& result = layout.report();
+
+  const Stopwatch writing;
+  write_outputs(out, layout, input, description);
+  add_layout_report(report, result, input, description, layout_options, options.cones);
+  for(QL::Pipeline_stage s : result.stages_run)
+  {
+    report["seconds"][QL::stage_name(s)] = result.seconds(s);
+    report["peak_memory_mib"][QL::stage_name(s)] = monitor.peak_memory().at(s);
+  }
+  report["seconds"]["write"] = writing.seconds();
+  report["seconds"]["total"] = total.seconds();
+  report["peak_memory_mib"]["total"] = peak_memory_mib();
+  for(const std::string& w : result.warnings) report["warnings"].push_back(w);
+  out.write("report.json", [&](std::ostream& os) { os << report.dump(); });
   out.commit();
-  for(const std::string& w : p.warnings) std::cerr << "qiso: warning: " << w << '\n';
+  for(const std::string& w : result.warnings) std::cerr << "qiso: warning: " << w << '\n';
   return 0;
 }
 
@@ -188,11 +164,6 @@ int main(int argc, char** argv)
   try
   {
     return run(options);
-  }
-  catch(const Usage_error& e)
-  {
-    std::cerr << "qiso: error: " << e.what() << '\n';
-    return 2;
   }
   catch(const std::bad_alloc&)
   {

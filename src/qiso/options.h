@@ -1,10 +1,12 @@
 // Copyright (c) 2026 The Quasiisothermic_layout authors.
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
-// Command-line options of qiso.
+// Command-line options of qiso, and the options of the package's pipeline they give.
 
 #ifndef QISO_OPTIONS_H
 #define QISO_OPTIONS_H
+
+#include <CGAL/Quasiisothermic_layout/Quasiisothermic_mesh_layout.h>
 
 #include <cerrno>
 #include <cmath>
@@ -21,27 +23,14 @@ struct Usage_error : std::runtime_error
   using std::runtime_error::runtime_error;
 };
 
-/// The pipeline stages, in order. `--stage S` stops after S.
-enum class Stage { curvature = 0, layout = 1, remesh = 2, optimize = 3 };
-
-inline const char* stage_name(Stage s)
-{
-  switch(s)
-  {
-  case Stage::curvature: return "curvature";
-  case Stage::layout: return "layout";
-  case Stage::remesh: return "remesh";
-  case Stage::optimize: return "optimize";
-  }
-  return "?";
-}
+using Stage = CGAL::Quasiisothermic_layout::Pipeline_stage;
+using CGAL::Quasiisothermic_layout::stage_name;
 
 struct Options
 {
   std::string input;            // empty: the bundled mesh
   std::string output_directory = "qiso-out";
   Stage last_stage = Stage::optimize;
-  bool stage_given = false;     // --stage was on the command line
   std::string curvature = "auto"; // auto | jet | normal-cycle
   double radius = 0;            // neighbourhood radius in mean edge lengths; 0: automatic
   std::string cones = "auto";   // auto | none | FILE
@@ -133,7 +122,6 @@ inline Options parse_options(const std::vector<std::string>& args)
       else if(s == "remesh") o.last_stage = Stage::remesh;
       else if(s == "optimize" || s == "all") o.last_stage = Stage::optimize;
       else throw Usage_error("unknown stage '" + s + "' (curvature, layout, remesh or optimize)");
-      o.stage_given = true;
     }
     else if(a == "--curvature")
     {
@@ -176,6 +164,25 @@ inline Options parse_options(const std::vector<std::string>& args)
   if(o.spacing > 0 && o.quads > 0) throw Usage_error("--spacing and --quads exclude each other");
   if(o.output_directory.empty()) throw Usage_error("-o needs a directory name");
   return o;
+}
+
+/// The options of the package's pipeline that the command line gives.
+inline CGAL::Quasiisothermic_layout::Quasiisothermic_layout_options layout_options(const Options& o)
+{
+  namespace QL = CGAL::Quasiisothermic_layout;
+  QL::Quasiisothermic_layout_options l;
+  l.last_stage = o.last_stage;
+  l.curvature.method = o.curvature == "jet"            ? QL::Principal_curvature_method::jet_fitting
+                       : o.curvature == "normal-cycle" ? QL::Principal_curvature_method::normal_cycle
+                                                       : QL::Principal_curvature_method::adaptive_jet_fitting;
+  l.curvature.radius = o.radius;
+  l.cones = o.cones == "auto" ? QL::Cone_choice::automatic : o.cones == "none" ? QL::Cone_choice::none : QL::Cone_choice::given;
+  l.cone_placement = o.cone_placement == "vertex" ? QL::Cone_placement::nearest_vertex : QL::Cone_placement::umbilic;
+  l.grid.spacing_in_mean_edge_lengths = o.spacing;
+  l.grid.cells = o.quads > 0 ? std::size_t(o.quads) : 0;
+  l.quad_extraction.border = o.border == "exact" ? QL::Border_panels::exact : QL::Border_panels::straight;
+  l.s_isothermic.incircle_faces = o.incircles == "all" ? QL::Incircle_faces::all : QL::Incircle_faces::inner;
+  return l;
 }
 
 } // namespace qiso

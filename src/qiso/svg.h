@@ -14,6 +14,8 @@
 #ifndef QISO_SVG_H
 #define QISO_SVG_H
 
+#include <CGAL/Quasiisothermic_layout/internal/constants.h>
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -35,7 +37,7 @@ namespace svg {
 using Vec2 = Eigen::Vector2d;
 using Vec3 = Eigen::Vector3d;
 
-constexpr double pi = 3.14159265358979323846;
+constexpr double pi = CGAL::Quasiisothermic_layout::internal::pi;
 
 struct Color
 {

@@ -8,7 +8,7 @@
 #ifndef QISO_TEXT_OUTPUT_H
 #define QISO_TEXT_OUTPUT_H
 
-#include "pipeline.h"
+#include "input_mesh.h"
 
 #include <charconv>
 #include <cstddef>

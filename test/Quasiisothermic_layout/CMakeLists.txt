@@ -7,7 +7,7 @@ set(QISO_TEST_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
 add_executable(qiso_reference_mesh make_reference_mesh.cpp)
 target_include_directories(qiso_reference_mesh PRIVATE ${QISO_TEST_INCLUDE})
-target_link_libraries(qiso_reference_mesh PRIVATE Quasiisothermic_layout)
+target_link_libraries(qiso_reference_mesh PRIVATE qiso_program_settings)
 
 if(QISO_BUILD_TESTS)
   find_package(GTest REQUIRED)
@@ -17,7 +17,7 @@ if(QISO_BUILD_TESTS)
   function(qiso_add_test name)
     add_executable(${name} ${ARGN})
     target_include_directories(${name} PRIVATE ${QISO_TEST_INCLUDE})
-    target_link_libraries(${name} PRIVATE Quasiisothermic_layout GTest::gtest GTest::gtest_main)
+    target_link_libraries(${name} PRIVATE qiso_program_settings GTest::gtest GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE
       QISO_EXECUTABLE="$<TARGET_FILE:qiso>"
       QISO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -45,7 +45,7 @@ if(QISO_BUILD_BENCHMARK)
   # The benchmark program; it prints its table, it asserts nothing.
   add_executable(qiso_benchmark benchmark/qiso_benchmark.cpp)
   target_include_directories(qiso_benchmark PRIVATE ${QISO_TEST_INCLUDE} ${PROJECT_SOURCE_DIR}/src/qiso)
-  target_link_libraries(qiso_benchmark PRIVATE Quasiisothermic_layout)
+  target_link_libraries(qiso_benchmark PRIVATE qiso_program_settings)
   target_compile_definitions(qiso_benchmark PRIVATE QISO_EXECUTABLE="$<TARGET_FILE:qiso>"
     QISO_CGAL_PARAMETERIZATION="$<TARGET_FILE:qiso_cgal_parameterization>"
     QISO_REFERENCE_MESH="$<TARGET_FILE:qiso_reference_mesh>")

@@ -288,18 +288,6 @@ std::vector<std::string> leftovers(const fs::path& dir)
   return found;
 }
 
-// Whether this build of qiso has `stage`: qiso refuses "--stage S" for a stage it lacks
-// before reading any input.
-bool stage_available(const std::string& stage)
-{
-  static std::map<std::string, bool> known;
-  auto it = known.find(stage);
-  if(it != known.end()) return it->second;
-  const fs::path work = fs::temp_directory_path();
-  const Run_result r = run_qiso({"missing-input.off", "--stage", stage, "-o", "qiso-stage-probe", "--quiet"}, work, 60);
-  return known[stage] = r.err.find("not available") == std::string::npos;
-}
-
 class Cli : public ::testing::Test
 {
 protected:
@@ -351,11 +339,8 @@ protected:
     std::cout << "  " << input.filename().string() << " -> " << r.err.substr(0, r.err.find('\n')) << '\n';
   }
 
-  // "--stage curvature" when this build has that stage: the repair tests compare its output.
-  static std::vector<std::string> curvature_only()
-  {
-    return stage_available("curvature") ? std::vector<std::string>{"--stage", "curvature"} : std::vector<std::string>{};
-  }
+  // "--stage curvature": the repair tests compare its output.
+  static std::vector<std::string> curvature_only() { return {"--stage", "curvature"}; }
 
   // Runs qiso on `input` into `out_name` and expects success.
   Run_result expect_accepted(const fs::path& input, const std::string& out_name, const std::vector<std::string>& extra = {})
@@ -848,7 +833,7 @@ TEST_F(Cli, SameResultInEveryFormat)
     const std::string report = slurp(dir / out / "report.json");
     EXPECT_EQ(report_integer(report, "vertices"), 289) << name;
     EXPECT_EQ(report_integer(report, "triangles"), 512) << name;
-    if(stage_ran(report, "curvature"))
+    ASSERT_TRUE(stage_ran(report, "curvature"));
     {
       const auto rows = read_curvature_ply(dir / out / "curvature.ply");
       const auto first = read_curvature_ply(dir / "out0" / "curvature.ply");
@@ -898,7 +883,7 @@ TEST_F(Cli, DuplicateVerticesMerged)
   const std::string report = slurp(dir / "soup" / "report.json");
   EXPECT_EQ(report_integer(report, "vertices"), 289);
   EXPECT_EQ(report_integer(report, "triangles"), 512);
-  if(stage_ran(report, "curvature"))
+  ASSERT_TRUE(stage_ran(report, "curvature"));
   {
     // One line per file vertex; each repeats the values of its position in the grid.
     std::vector<std::size_t> grid_row;
@@ -924,7 +909,7 @@ TEST_F(Cli, InconsistentOrientationRepaired)
   expect_accepted(file("flipped.off", to_off(flipped)), "flipped", curvature_only());
   expect_accepted(file("grid.off", to_off(s)), "grid", curvature_only());
   const std::string report = slurp(dir / "flipped" / "report.json");
-  if(stage_ran(report, "curvature"))
+  ASSERT_TRUE(stage_ran(report, "curvature"));
   {
     std::vector<std::size_t> identity(s.points.size());
     for(std::size_t i = 0; i < identity.size(); ++i) identity[i] = i;
@@ -935,7 +920,7 @@ TEST_F(Cli, InconsistentOrientationRepaired)
   for(auto& f : reversed.faces) std::reverse(f.begin(), f.end());
   for(std::size_t i = 0; i < 40; ++i) std::reverse(reversed.faces[i * 7].begin(), reversed.faces[i * 7].end());
   expect_accepted(file("mostly_reversed.off", to_off(reversed)), "reversed", curvature_only());
-  if(stage_ran(report, "curvature"))
+  ASSERT_TRUE(stage_ran(report, "curvature"));
   {
     // The normal flips with the orientation: kmax and kmin swap roles and change sign.
     const auto a = read_curvature_ply(dir / "reversed" / "curvature.ply");
@@ -982,7 +967,6 @@ TEST_F(Cli, BoundarySliverSplit)
 {
   // A vertex 1% of the spacing inside a boundary edge's midpoint: the boundary triangle
   // (a, b, s) has an angle of 177.7 degrees at s. The layout stage splits that boundary edge.
-  ASSERT_TRUE(stage_available("layout"));
   const int n = 16;
   Soup s = grid(n);
   const long long a = 7, b = 8, d = n + 1 + 7; // (7, 0), (8, 0), (7, 1): the face (a, b, d)
@@ -1032,7 +1016,7 @@ TEST_F(Cli, ScaleInvariance)
     ASSERT_TRUE(std::regex_search(reports[k], m, std::regex("\"mean_edge_length\"\\s*:\\s*([-+0-9.eE]+)")));
     EXPECT_NEAR(std::stod(m[1]) / scales[k], mean_edge, 1e-9 * mean_edge); // report.json has 10 digits
   }
-  if(stage_ran(reports[1], "layout"))
+  ASSERT_TRUE(stage_ran(reports[1], "layout"));
   {
     // The integer-grid map is measured in mean edge lengths: the texture coordinates of
     // layout.obj do not depend on the scale.
@@ -1065,7 +1049,7 @@ TEST_F(Cli, ScaleInvariance)
       EXPECT_LT(worst, 1e-6 * (1 + range)) << "scale " << scales[k];
     }
   }
-  if(stage_ran(reports[1], "curvature"))
+  ASSERT_TRUE(stage_ran(reports[1], "curvature"));
   {
     const auto unit = read_curvature_ply(dir / "s1" / "curvature.ply");
     for(std::size_t k : {std::size_t(0), std::size_t(2)})

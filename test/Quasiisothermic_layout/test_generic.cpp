@@ -1,15 +1,16 @@
 // Copyright (c) 2026 The Quasiisothermic_layout authors.
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
-// The whole pipeline as library calls (curvature -> boundary angles and cones -> conformal
-// layout -> seamless correction -> quad mesh -> S-isothermic optimisation), written once
-// against boost::graph_traits and property maps and instantiated on:
+// The whole pipeline through the package's entry point (Quasiisothermic_mesh_layout:
+// curvature -> boundary angles and cones -> conformal layout -> seamless correction -> quad
+// mesh -> S-isothermic optimisation), which is written once against boost::graph_traits and
+// property maps, instantiated on:
 // - CGAL::Surface_mesh with the Exact_predicates_inexact_constructions_kernel (the reference),
 // - CGAL::Surface_mesh with CGAL::Simple_cartesian<double>,
 // - CGAL::Polyhedron_3 (with ids) through CGAL's graph traits, with dynamic property maps,
 // - OpenMesh's PolyMesh_ArrayKernelT through CGAL's graph traits (when OpenMesh is found),
 // - a Surface_mesh whose internal points are wrong, the right ones coming from a
-//   user-supplied vertex point map over a std::vector.
+//   user-supplied vertex point map (a point property of its own).
 // Every instantiation must give the reference's results: the same curvatures, the same
 // cones, the same texture coordinates up to round-off, the same quad mesh, and the same
 // S-isothermic mesh (OpenMesh, which orders the halfedges around a vertex differently, to
@@ -33,31 +34,30 @@
 #endif
 
 #include <CGAL/IO/polygon_soup_io.h>
+#include <CGAL/boost/graph/IO/polygon_mesh_io.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/boost/graph/iterator.h>
 #include <CGAL/property_map.h>
 
-#include <CGAL/Quasiisothermic_layout/Quasiisothermic_parameterization.h>
-#include <CGAL/Quasiisothermic_layout/boundary_angles.h>
-#include <CGAL/Quasiisothermic_layout/curvature_line_angles.h>
-#include <CGAL/Quasiisothermic_layout/curvature_line_singularities.h>
-#include <CGAL/Quasiisothermic_layout/extract_quad_mesh.h>
-#include <CGAL/Quasiisothermic_layout/modulus.h>
-#include <CGAL/Quasiisothermic_layout/optimize_s_isothermic.h>
-#include <CGAL/Quasiisothermic_layout/principal_curvatures.h>
-#include <CGAL/Quasiisothermic_layout/seamless_layout.h>
-#include <CGAL/Quasiisothermic_layout/split_boundary_slivers.h>
+#include <CGAL/Quasiisothermic_layout.h>
+
+#include "../../src/qiso/input_mesh.h"
 
 #include <boost/property_map/property_map.hpp>
-#include <boost/property_map/vector_property_map.hpp>
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <iterator>
 #include <map>
+#include <sstream>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -114,100 +114,76 @@ struct Result
   double planarity = 0, incircle = 0, touch = 0;
 };
 
-/// The whole pipeline on `tm` (with the vertex point map of `np`), the quad mesh in a
-/// `QuadMesh`.
-template <class QuadMesh, class TriangleMesh, class NamedParameters = CGAL::parameters::Default_named_parameters>
-Result run_pipeline(TriangleMesh& tm, const NamedParameters& np = CGAL::parameters::default_values())
+/// The whole pipeline on `tm` through the package's entry point, with the vertex point map
+/// `vpm`, the quad meshes of type `QuadMesh`.
+template <class QuadMesh, class TriangleMesh, class VertexPointMap = CGAL::Default>
+Result run_pipeline(TriangleMesh& tm, VertexPointMap vpm = VertexPointMap())
 {
-  using GT = typename CGAL::GetGeomTraits<TriangleMesh, NamedParameters>::type;
-  using Vector_3 = typename GT::Vector_3;
-  using Point_2 = typename GT::Point_2;
+  using Layout = QL::Quasiisothermic_mesh_layout<TriangleMesh, QuadMesh, CGAL::Default, CGAL::Default, VertexPointMap>;
+  using Vector_3 = typename Layout::Vector_3;
+  using Point_2 = typename Layout::Point_2;
   using vertex_descriptor = typename boost::graph_traits<TriangleMesh>::vertex_descriptor;
+  Layout layout = [&] {
+    if constexpr(std::is_same_v<VertexPointMap, CGAL::Default>) return Layout(tm);
+    else return Layout(tm, vpm);
+  }();
+  QL::Quasiisothermic_layout_options options;
+  options.grid.cells = 400;
+  const auto& report = layout.compute(options);
   const auto vim = CGAL::get_initialized_vertex_index_map(tm);
   const auto fim = CGAL::get_initialized_face_index_map(tm);
   Result r;
 
-  // Curvature.
-  auto kmax = get(CGAL::dynamic_vertex_property_t<double>(), tm);
-  auto kmin = get(CGAL::dynamic_vertex_property_t<double>(), tm);
-  auto dmax = get(CGAL::dynamic_vertex_property_t<Vector_3>(), tm);
-  auto dmin = get(CGAL::dynamic_vertex_property_t<Vector_3>(), tm);
-  QL::estimate_principal_curvatures(tm, kmax, kmin, dmax, dmin, QL::Principal_curvature_options(), np);
-  auto alpha = get(CGAL::dynamic_edge_property_t<double>(), tm);
-  QL::compute_curvature_line_angles(tm, dmax, alpha, np);
   r.kmax.resize(num_vertices(tm));
   r.kmin.resize(num_vertices(tm));
   r.dmax.resize(num_vertices(tm));
   for(vertex_descriptor v : vertices(tm))
   {
     const std::size_t i = get(vim, v);
-    r.kmax[i] = get(kmax, v);
-    r.kmin[i] = get(kmin, v);
-    const Vector_3 d = get(dmax, v);
+    r.kmax[i] = get(layout.kmax(), v);
+    r.kmin[i] = get(layout.kmin(), v);
+    const Vector_3 d = get(layout.dmax(), v);
     r.dmax[i] = {CGAL::to_double(d.x()), CGAL::to_double(d.y()), CGAL::to_double(d.z())};
   }
   std::map<std::pair<std::size_t, std::size_t>, double> alpha_of_edge;
   for(auto e : edges(tm))
   {
     const std::size_t a = get(vim, source(e, tm)), b = get(vim, target(e, tm));
-    alpha_of_edge[{std::min(a, b), std::max(a, b)}] = get(alpha, e);
+    alpha_of_edge[{std::min(a, b), std::max(a, b)}] = get(layout.alpha(), e);
   }
   for(const auto& kv : alpha_of_edge) r.alpha.push_back(kv.second);
-
-  // Boundary angles, cones, layout, seamless correction.
-  auto theta = get(CGAL::dynamic_vertex_property_t<double>(), tm);
-  const QL::Boundary_angles_summary boundary = QL::compute_boundary_angles(tm, alpha, theta, np);
-  const auto found =
-    QL::detect_curvature_line_cones(tm, kmax, kmin, dmax, alpha, boundary.required_cone_curvature_over_pi, {}, np);
-  for(const auto& c : found.cones) r.cones.emplace_back(get(vim, c.vertex), c.curvature_over_pi);
+  for(const auto& c : report.cones) r.cones.emplace_back(get(vim, c.vertex), c.curvature_over_pi);
   std::sort(r.cones.begin(), r.cones.end());
 
-  auto uv = get(CGAL::dynamic_halfedge_property_t<Point_2>(), tm);
-  auto log_scale = get(CGAL::dynamic_vertex_property_t<double>(), tm);
-  // The seams in a map over the edge indices: CGAL 5.5's dynamic bool properties do not
-  // work on OpenMesh (its bool properties have no bool& to hand out).
-  const auto eim = CGAL::get_initialized_edge_index_map(tm);
-  boost::vector_property_map<bool, std::remove_const_t<decltype(eim)>> seam(num_edges(tm), eim);
-  QL::Parameterization_options options;
-  options.cells = 400;
-  QL::Quasiisothermic_parameterization<TriangleMesh> parameterization(options);
-  parameterization.parameterize(tm, alpha, found.cones, uv, log_scale, seam, np);
-  QL::make_seamless(tm, uv, seam, found.cones);
-  r.modulus_mean = QL::compute_modulus(tm, alpha, uv).mean;
+  r.modulus_mean = report.modulus.mean;
   r.uv.resize(num_faces(tm));
   for(auto f : faces(tm))
     for(auto h : CGAL::halfedges_around_face(halfedge(f, tm), tm))
     {
-      const Point_2 p = get(uv, h);
+      const Point_2 p = get(layout.uv(), h);
       r.uv[get(fim, f)][get(vim, target(h, tm))] = {CGAL::to_double(p.x()), CGAL::to_double(p.y())};
     }
 
-  // The quad mesh.
-  QuadMesh quads;
-  const auto extraction = QL::extract_quad_mesh(tm, uv, log_scale, quads, QL::Quad_extraction_options(), np);
-  r.faces_by_sides = extraction.faces_by_sides;
-  r.quad_vertices = num_vertices(quads);
-  r.quad_edges = num_edges(quads);
-  r.quad_faces = num_faces(quads);
-  const auto qpm = get(CGAL::vertex_point, quads);
-  for(auto v : vertices(quads))
-  {
-    const auto& p = get(qpm, v);
-    r.quad_points.push_back({CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())});
-  }
-
-  // S-isothermic optimisation against the input surface.
-  const QL::S_isothermic_report report =
-    QL::optimize_s_isothermic(quads, tm, QL::S_isothermic_options(), CGAL::parameters::default_values(), np);
-  for(auto v : vertices(quads))
-  {
-    const auto& p = get(qpm, v);
-    r.s_isothermic_points.push_back({CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())});
-  }
-  r.iterations = report.optimization.iterations;
-  r.planarity = report.after.planarity.max;
-  r.incircle = report.after.incircle.max;
-  r.touch = report.after.touch.max;
+  r.faces_by_sides = report.quad_extraction.faces_by_sides;
+  r.quad_vertices = num_vertices(layout.quad_mesh());
+  r.quad_edges = num_edges(layout.quad_mesh());
+  r.quad_faces = num_faces(layout.quad_mesh());
+  auto points_of = [](const QuadMesh& m) {
+    std::vector<std::array<double, 3>> points;
+    const auto qpm = get(CGAL::vertex_point, m);
+    for(auto v : vertices(m))
+    {
+      const auto& p = get(qpm, v);
+      points.push_back({CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())});
+    }
+    return points;
+  };
+  r.quad_points = points_of(layout.quad_mesh());
+  r.s_isothermic_points = points_of(layout.s_isothermic_mesh());
+  r.iterations = report.s_isothermic.optimization.iterations;
+  r.planarity = report.s_isothermic.after.planarity.max;
+  r.incircle = report.s_isothermic.after.incircle.max;
+  r.touch = report.s_isothermic.after.touch.max;
   return r;
 }
 
@@ -374,19 +350,19 @@ TEST(Generic, OpenMesh)
 
 TEST(Generic, UserSuppliedVertexPointMap)
 {
-  // The mesh's own points are the soup's moved far away and squashed: only the
-  // user's map, over a std::vector indexed by vertex, holds the surface.
+  // The mesh's own points are the soup's moved far away and squashed: only the user's map,
+  // a point property of its own (which grows with the vertices the pipeline inserts),
+  // holds the surface.
   Surface_mesh_epick mesh;
   build<Surface_mesh_epick, Epick::Point_3>(mesh, paraboloid());
-  std::vector<Epick::Point_3> points(mesh.number_of_vertices());
+  const auto vpm = mesh.add_property_map<Surface_mesh_epick::Vertex_index, Epick::Point_3>("v:user_point").first;
   for(auto v : mesh.vertices())
   {
     const Epick::Point_3 p = mesh.point(v);
-    points[std::size_t(v)] = p;
+    vpm[v] = p;
     mesh.point(v) = Epick::Point_3(1000 + 0.5 * p.x(), -p.y(), 7 * p.z() * p.z());
   }
-  const auto vpm = boost::make_iterator_property_map(points.begin(), get(boost::vertex_index, mesh));
-  expect_same_results(reference(), run_pipeline<Surface_mesh_epick>(mesh, CGAL::parameters::vertex_point_map(vpm)));
+  expect_same_results(reference(), run_pipeline<Surface_mesh_epick>(mesh, vpm));
 }
 
 /// A planar 4 x 4 grid of unit cells whose bottom-left cell has an extra vertex s 0.005
@@ -464,8 +440,10 @@ void expect_boundary_slivers_split()
   for(const auto& split : inserted)
   {
     EXPECT_TRUE(CGAL::is_border(split.vertex, mesh));
-    const auto p = xyz(split.vertex), a = xyz(split.source), b = xyz(split.target);
+    const auto p = xyz(split.vertex), a = xyz(split.corners[0]), b = xyz(split.corners[1]);
     for(int i = 0; i < 3; ++i) EXPECT_NEAR(p[i], 0.5 * (a[i] + b[i]), 1e-15);
+    EXPECT_EQ(split.weights, (std::array<double, 3>{0.5, 0.5, 0.0}));
+    EXPECT_TRUE(split.corners[2] != split.corners[0] && split.corners[2] != split.corners[1]); // the opposite corner
   }
   EXPECT_NEAR(xyz(inserted[0].vertex)[0], 0.5, 1e-15);
   EXPECT_NEAR(xyz(inserted[1].vertex)[0], 0.25, 1e-15);
@@ -490,6 +468,177 @@ TEST(Generic, SplitBoundarySlivers)
 #ifdef QISO_TEST_WITH_OPENMESH
   expect_boundary_slivers_split<Open_mesh>();
 #endif
+}
+
+// ---------------------------------------------------------------------------------------
+// The package is the product: a CGAL program that calls the entry point with its default
+// options gets what qiso gets, on the bundled meshes and on the real shells of the shared
+// data set (where it is on this machine).
+
+namespace fs = std::filesystem;
+
+std::vector<fs::path> equivalence_meshes()
+{
+  const fs::path data = fs::path(QISO_SOURCE_DIR) / "examples/Quasiisothermic_layout/data";
+  std::vector<fs::path> meshes{data / "roof.off", data / "paraboloid.off", data / "ellipsoid.off", data / "enneper.off"};
+#ifdef QISO_SHARED_DATA_DIR
+  std::vector<fs::path> shared;
+  if(fs::is_directory(QISO_SHARED_DATA_DIR))
+    for(const auto& entry : fs::directory_iterator(QISO_SHARED_DATA_DIR))
+      if(entry.path().extension() == ".off" || entry.path().extension() == ".obj") shared.push_back(entry.path());
+  std::sort(shared.begin(), shared.end());
+  meshes.insert(meshes.end(), shared.begin(), shared.end());
+#endif
+  return meshes;
+}
+
+/// The numbers after `tag` on the lines of an OBJ file that start with it ("v", "vt", "f").
+std::vector<std::vector<double>> obj_records(const fs::path& path, const std::string& tag)
+{
+  std::ifstream in(path);
+  std::vector<std::vector<double>> records;
+  for(std::string line; std::getline(in, line);)
+  {
+    std::istringstream ss(line);
+    std::string word;
+    if(!(ss >> word) || word != tag) continue;
+    std::vector<double> record;
+    for(std::string item; ss >> item;) record.push_back(std::stod(item.substr(0, item.find('/'))));
+    records.push_back(record);
+  }
+  return records;
+}
+
+/// Largest difference between two lists of records, relative to max(1, |value|).
+double max_relative_difference(const std::vector<std::vector<double>>& a, const std::vector<std::vector<double>>& b)
+{
+  EXPECT_EQ(a.size(), b.size());
+  double d = 0;
+  for(std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+  {
+    EXPECT_EQ(a[i].size(), b[i].size());
+    for(std::size_t k = 0; k < std::min(a[i].size(), b[i].size()); ++k)
+      d = std::max(d, std::abs(a[i][k] - b[i][k]) / std::max(1.0, std::abs(a[i][k])));
+  }
+  return d;
+}
+
+template <class Mesh>
+std::vector<std::vector<double>> point_records(const Mesh& mesh)
+{
+  std::vector<std::vector<double>> records;
+  for(auto v : mesh.vertices())
+  {
+    const auto& p = mesh.point(v);
+    records.push_back({p.x(), p.y(), p.z()});
+  }
+  return records;
+}
+
+template <class Mesh>
+std::vector<std::vector<double>> face_records(const Mesh& mesh)
+{
+  std::vector<std::size_t> number(mesh.number_of_vertices() + mesh.number_of_removed_vertices());
+  std::size_t next = 1;
+  for(auto v : mesh.vertices()) number[std::size_t(v)] = next++;
+  std::vector<std::vector<double>> records;
+  for(auto f : mesh.faces())
+  {
+    std::vector<double> record;
+    for(auto v : vertices_around_face(mesh.halfedge(f), mesh)) record.push_back(double(number[std::size_t(v)]));
+    records.push_back(record);
+  }
+  return records;
+}
+
+void expect_same_residuals(const QL::Residual_statistics& a, const QL::Residual_statistics& b, const std::string& what)
+{
+  EXPECT_EQ(a.count, b.count) << what;
+  EXPECT_NEAR(a.max, b.max, 1e-12 + 1e-9 * a.max) << what;
+  EXPECT_NEAR(a.rms, b.rms, 1e-12 + 1e-9 * a.rms) << what;
+}
+
+TEST(Pipeline, LibraryGivesWhatQisoGives)
+{
+  using Layout = QL::Quasiisothermic_mesh_layout<qiso::Mesh>;
+  char pattern[] = "/tmp/qiso-equivalence-XXXXXX";
+  ASSERT_NE(::mkdtemp(pattern), nullptr);
+  const fs::path work = pattern;
+  for(const fs::path& mesh : equivalence_meshes())
+  {
+    SCOPED_TRACE(mesh.filename().string());
+    const fs::path out = work / mesh.stem();
+    const std::string command = std::string(QISO_EXECUTABLE) + " '" + mesh.string() + "' -o '" + out.string() +
+                                "' --quiet 2> '" + (work / "stderr").string() + "'";
+    const int status = std::system(command.c_str());
+    std::ifstream err_file(work / "stderr");
+    const std::string qiso_error((std::istreambuf_iterator<char>(err_file)), std::istreambuf_iterator<char>());
+
+    qiso::Input_mesh input = qiso::read_input_mesh(mesh.string());
+    Layout layout(input.mesh);
+    std::string library_error;
+    try
+    {
+      layout.compute();
+    }
+    catch(const std::invalid_argument& e)
+    {
+      library_error = "qiso: error: '" + mesh.string() + "': " + e.what() + "\n";
+    }
+    catch(const std::exception& e)
+    {
+      library_error = std::string("qiso: error: ") + e.what() + "\n";
+    }
+    if(status != 0 || !library_error.empty())
+    {
+      EXPECT_EQ(qiso_error, library_error) << "one of them failed";
+      std::cout << "  " << mesh.filename().string() << ": both refuse it: " << library_error;
+      continue;
+    }
+    const Layout::Report& report = layout.report();
+
+    // The same cones, in cones.txt's numbering (the file's vertices, then the inserted ones).
+    std::vector<std::vector<double>> cones;
+    {
+      std::ifstream in(out / "cones.txt");
+      for(double v, k; in >> v >> k;) cones.push_back({v, k});
+    }
+    std::vector<std::vector<double>> library_cones;
+    for(const auto& c : report.cones)
+    {
+      const std::size_t i = std::size_t(c.vertex), read = input.file_vertex_of_mesh_vertex.size();
+      library_cones.push_back(
+        {double(i < read ? input.file_vertex_of_mesh_vertex[i] : input.file_vertices + (i - read)), double(c.curvature_over_pi)});
+    }
+    EXPECT_EQ(cones, library_cones);
+
+    // The same layout.obj: the mesh with its inserted vertices, and every corner's uv.
+    EXPECT_EQ(max_relative_difference(obj_records(out / "layout.obj", "v"), point_records(input.mesh)), 0.0);
+    std::vector<std::vector<double>> uv;
+    for(auto f : input.mesh.faces())
+      for(auto h : CGAL::halfedges_around_face(input.mesh.halfedge(f), input.mesh))
+      {
+        const auto p = get(layout.uv(), h);
+        uv.push_back({p.x(), p.y()});
+      }
+    EXPECT_LE(max_relative_difference(obj_records(out / "layout.obj", "vt"), uv), 1e-12);
+
+    // The same quad mesh, and the same S-isothermic mesh with the same residuals.
+    EXPECT_EQ(obj_records(out / "quads.obj", "f"), face_records(layout.quad_mesh()));
+    EXPECT_LE(max_relative_difference(obj_records(out / "quads.obj", "v"), point_records(layout.quad_mesh())), 1e-12);
+    EXPECT_EQ(obj_records(out / "s_isothermic.obj", "f"), face_records(layout.s_isothermic_mesh()));
+    EXPECT_LE(max_relative_difference(obj_records(out / "s_isothermic.obj", "v"), point_records(layout.s_isothermic_mesh())),
+              1e-12);
+    qiso::Mesh written;
+    ASSERT_TRUE(CGAL::IO::read_polygon_mesh((out / "s_isothermic.obj").string(), written));
+    const QL::S_isothermic_residuals a = QL::measure_s_isothermic_residuals(written), &b = report.s_isothermic.after;
+    expect_same_residuals(a.planarity, b.planarity, "planarity");
+    expect_same_residuals(a.incircle, b.incircle, "incircle");
+    expect_same_residuals(a.touch, b.touch, "touch");
+    std::cout << "  " << mesh.filename().string() << ": " << report.cones.size() << " cones, "
+              << num_faces(layout.quad_mesh()) << " quad mesh faces, the same from qiso and the library\n";
+  }
+  fs::remove_all(work);
 }
 
 } // namespace

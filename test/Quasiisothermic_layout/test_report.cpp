@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -624,6 +625,74 @@ TEST_F(Paraboloid_run, FiguresShowWhatTheySay)
 
 // ---------------------------------------------------------------------------------------
 // Progress.
+
+TEST_F(Paraboloid_run, IncirclesAreThoseOfTheWrittenMesh)
+{
+  // s_isothermic.obj and incircles.csv: every row is the incircle of its face of the written
+  // mesh (in its plane, tangent to the line of every edge inside the edge, to 1e-5 of the
+  // radius), and there are as many rows as the report counts.
+  using P = std::array<double, 3>;
+  auto sub = [](const P& a, const P& b) { return P{a[0] - b[0], a[1] - b[1], a[2] - b[2]}; };
+  auto dot = [](const P& a, const P& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+  std::vector<P> points;
+  std::vector<std::vector<std::size_t>> faces;
+  {
+    std::istringstream in(slurp(output("s_isothermic.obj")));
+    for(std::string line; std::getline(in, line);)
+    {
+      std::istringstream ss(line);
+      std::string tag;
+      ss >> tag;
+      if(tag == "v")
+      {
+        P q;
+        ss >> q[0] >> q[1] >> q[2];
+        points.push_back(q);
+      }
+      else if(tag == "f")
+      {
+        std::vector<std::size_t> f;
+        for(std::size_t i; ss >> i;) f.push_back(i - 1);
+        faces.push_back(f);
+      }
+    }
+  }
+  ASSERT_EQ(double(faces.size()), report().num("s_isothermic.faces"));
+  std::istringstream in(slurp(output("incircles.csv")));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "face,cx,cy,cz,nx,ny,nz,r");
+  std::size_t rows = 0;
+  double worst = 0;
+  while(std::getline(in, line))
+  {
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream ss(line);
+    std::size_t f;
+    P c, n;
+    double r;
+    ss >> f >> c[0] >> c[1] >> c[2] >> n[0] >> n[1] >> n[2] >> r;
+    ASSERT_LT(f, faces.size());
+    ASSERT_GT(r, 0);
+    const std::vector<std::size_t>& face = faces[f];
+    for(std::size_t k = 0; k < face.size(); ++k)
+    {
+      const P& a = points[face[k]];
+      const P& b = points[face[(k + 1) % face.size()]];
+      const P d = sub(b, a), ac = sub(c, a);
+      const double t = dot(ac, d) / dot(d, d);
+      EXPECT_GT(t, 0) << "face " << f;
+      EXPECT_LT(t, 1) << "face " << f;
+      const P foot{a[0] + t * d[0], a[1] + t * d[1], a[2] + t * d[2]};
+      worst = std::max({worst, std::abs(std::sqrt(dot(sub(c, foot), sub(c, foot))) - r) / r,
+                        std::abs(dot(sub(a, c), n)) / r});
+    }
+    ++rows;
+  }
+  EXPECT_LE(worst, 1e-5);
+  EXPECT_EQ(double(rows), report().num("s_isothermic.incircles"));
+  EXPECT_GT(rows, faces.size() / 2);
+}
 
 TEST(Progress, ShownOnATerminalAndSilencedByQuiet)
 {

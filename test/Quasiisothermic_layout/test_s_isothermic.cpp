@@ -4,7 +4,7 @@
 // The S-isothermic optimisation: Jacobians and gradients against finite differences,
 // zeros on exactly S-isothermic meshes, invariance, the optimizer on user energies, the
 // whole optimisation on curvature-line grids of analytic surfaces (against the exact
-// surfaces and the bounds), the incircles, and the qiso stage.
+// surfaces and the bounds), the incircles, and the warning of a failed optimisation.
 
 #include <CGAL/Quasiisothermic_layout/Closeness_energy.h>
 #include <CGAL/Quasiisothermic_layout/Energy_sum.h>
@@ -16,7 +16,6 @@
 #include "quad_grids.h"
 #include "reference_surfaces.h"
 
-#include "../../src/qiso/stage_optimize.h"
 
 #include <CGAL/Eigen_solver_traits.h>
 #include <CGAL/Polyhedron_3.h>
@@ -29,7 +28,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <map>
 #include <numeric>
@@ -38,7 +36,6 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
 
 namespace QL = CGAL::Quasiisothermic_layout;
 using Quad_grids::Kernel;
@@ -933,144 +930,44 @@ TEST(Incircles, OptimisedMeshHasTangentTouchingIncircles)
   EXPECT_LE(worst, 1e-6);
 }
 
-TEST(Stage, WritesTheMeshIncirclesAndReport)
+TEST(SIsothermicReport, WarnsWhenNoSIsothermicMeshIsFoundNearTheInput)
 {
-  namespace fs = std::filesystem;
-  qiso::Pipeline p;
-  p.input.mesh = reference_triangle_mesh("enneper", 1500);
-  p.quads = Quad_grids::isothermic_chart_grid("enneper", 300);
-  // The border quads of this grid are whole cells, not cells trimmed by the boundary as in
-  // a quad mesh of the remesh stage: every face gets an incircle.
-  p.options.incircles = "all";
-  const fs::path directory = fs::temp_directory_path() / ("qiso-test-s-isothermic-" + std::to_string(::getpid()));
-  {
-    qiso::Output_files out(directory);
-    qiso::run_optimize_stage(p, out);
-    out.commit();
-  }
-  EXPECT_EQ(p.s_isothermic.number_of_faces(), p.quads.number_of_faces());
-
-  // s_isothermic.obj
-  std::vector<Eigen::Vector3d> points;
-  std::vector<std::vector<std::size_t>> faces;
-  {
-    std::ifstream in(directory / "s_isothermic.obj");
-    ASSERT_TRUE(in.good());
-    std::string line;
-    while(std::getline(in, line))
-    {
-      std::istringstream ss(line);
-      std::string tag;
-      ss >> tag;
-      if(tag == "v")
-      {
-        Eigen::Vector3d q;
-        ss >> q.x() >> q.y() >> q.z();
-        points.push_back(q);
-      }
-      else if(tag == "f")
-      {
-        std::vector<std::size_t> f;
-        std::size_t i;
-        while(ss >> i) f.push_back(i - 1);
-        faces.push_back(f);
-      }
-    }
-  }
-  ASSERT_EQ(points.size(), p.s_isothermic.number_of_vertices());
-  ASSERT_EQ(faces.size(), p.s_isothermic.number_of_faces());
-
-  // incircles.csv: one row per face, each tangent to its face's edges and in its plane.
-  std::ifstream in(directory / "incircles.csv");
-  std::string header;
-  std::getline(in, header);
-  EXPECT_EQ(header, "face,cx,cy,cz,nx,ny,nz,r");
-  std::size_t rows = 0;
-  std::string line;
-  while(std::getline(in, line))
-  {
-    std::replace(line.begin(), line.end(), ',', ' ');
-    std::istringstream ss(line);
-    std::size_t f;
-    Eigen::Vector3d c, n;
-    double r;
-    ss >> f >> c.x() >> c.y() >> c.z() >> n.x() >> n.y() >> n.z() >> r;
-    ASSERT_LT(f, faces.size());
-    std::vector<Eigen::Vector3d> q;
-    for(std::size_t i : faces[f]) q.push_back(points[i]);
-    expect_incircle_of_face(c, n, r, q, 1e-5);
-    ++rows;
-  }
-  EXPECT_EQ(rows, faces.size());
-
-  const qiso::Json* s = p.report.find("s_isothermic");
-  ASSERT_NE(s, nullptr);
-  for(const char* key : {"iterations", "residuals_before", "residuals_after", "max_distance_to_input", "energy_history",
-                         "seconds", "incircles"})
-    EXPECT_NE(s->find(key), nullptr) << key;
-  EXPECT_GE(s->find("energy_history")->size(), 2u);
-  // A curvature-line grid becomes S-isothermic near the input: nothing to warn about.
-  EXPECT_TRUE(p.warnings.empty());
-  fs::remove_all(directory);
-}
-
-TEST(Stage, WarnsWhenNoSIsothermicMeshIsFoundNearTheInput)
-{
-  // The Enneper grid crumpled by random displacements of a fraction of its edge length. At
-  // 0.3 the optimisation still finds an S-isothermic mesh near the surface and says
-  // nothing; at 0.6 it stops unconverged, far off, with large residuals, and the stage
-  // warns with what it measured.
+  // The Enneper grid crumpled by random displacements of a fraction of its edge length,
+  // optimised as the pipeline does (touching incircles on the inner faces). At 0.3 the
+  // optimisation still finds an S-isothermic mesh near the surface and the report has no
+  // warning; at 0.6 it stops unconverged, far off, with large residuals, and the warning says
+  // what it measured.
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> uniform(-1, 1);
+  const Mesh reference = reference_triangle_mesh("enneper", 1500);
   for(const double amplitude : {0.3, 0.6})
   {
     SCOPED_TRACE("amplitude " + std::to_string(amplitude));
-    qiso::Pipeline p;
-    p.input.mesh = reference_triangle_mesh("enneper", 1500);
-    p.quads = Quad_grids::isothermic_chart_grid("enneper", 300);
+    Mesh quads = Quad_grids::isothermic_chart_grid("enneper", 300);
     double length = 0;
-    for(auto e : p.quads.edges())
-      length += std::sqrt(CGAL::squared_distance(p.quads.point(p.quads.source(p.quads.halfedge(e))),
-                                                 p.quads.point(p.quads.target(p.quads.halfedge(e)))));
-    length /= double(p.quads.number_of_edges());
-    for(auto v : p.quads.vertices())
-      p.quads.point(v) = p.quads.point(v) + amplitude * length * Kernel::Vector_3(uniform(rng), uniform(rng), uniform(rng));
-    const std::filesystem::path directory =
-      std::filesystem::temp_directory_path() / ("qiso-test-s-isothermic-warn-" + std::to_string(::getpid()));
-    {
-      qiso::Output_files out(directory);
-      qiso::run_optimize_stage(p, out);
-    }
-    std::filesystem::remove_all(directory);
-    const qiso::Json& s = *p.report.find("s_isothermic");
-    const bool converged = s.find("converged")->dump().find("true") != std::string::npos;
-    const qiso::Json& after = *s.find("residuals_after");
-    double worst = 0;
-    for(const char* term : {"planarity", "incircle", "touch"})
-      worst = std::max(worst, after.find(term)->find("max")->number());
-    const double distance = s.find("max_distance_to_input")->number();
+    for(auto e : quads.edges())
+      length += std::sqrt(CGAL::squared_distance(quads.point(quads.source(quads.halfedge(e))),
+                                                 quads.point(quads.target(quads.halfedge(e)))));
+    length /= double(quads.number_of_edges());
+    for(auto v : quads.vertices())
+      quads.point(v) = quads.point(v) + amplitude * length * Kernel::Vector_3(uniform(rng), uniform(rng), uniform(rng));
+    QL::S_isothermic_options options;
+    options.incircle_faces = QL::Incircle_faces::inner;
+    const QL::S_isothermic_report report = QL::optimize_s_isothermic(quads, reference, options);
+    const double worst = std::max({report.after.planarity.max, report.after.incircle.max, report.after.touch.max});
+    const std::string w = report.warning();
     if(amplitude < 0.5)
     {
-      EXPECT_TRUE(converged) << "after " << s.find("iterations")->dump() << " iterations";
-      EXPECT_TRUE(p.warnings.empty());
+      EXPECT_TRUE(report.optimization.converged) << "after " << report.optimization.iterations << " iterations";
+      EXPECT_EQ(w, "");
       continue;
     }
-    EXPECT_FALSE(converged);
-    EXPECT_TRUE(worst > 1e-4 || distance > 0.05) << worst << ' ' << distance;
-    ASSERT_EQ(p.warnings.size(), 1u);
-    const std::string& w = p.warnings.front();
+    EXPECT_FALSE(report.optimization.converged);
+    EXPECT_TRUE(worst > 1e-4 || report.max_distance_after > 0.05) << worst << ' ' << report.max_distance_after;
     char residual[32];
     std::snprintf(residual, sizeof residual, "up to %.1e,", worst);
     EXPECT_NE(w.find("the S-isothermic optimisation stopped (maximum iterations)"), std::string::npos) << w;
     EXPECT_NE(w.find(residual), std::string::npos) << w;
     EXPECT_NE(w.find("no S-isothermic mesh near the surface"), std::string::npos) << w;
   }
-}
-
-TEST(Stage, RefusesAMissingQuadMesh)
-{
-  qiso::Pipeline p;
-  p.input.mesh = reference_triangle_mesh("enneper", 300);
-  qiso::Output_files out(std::filesystem::temp_directory_path() / "qiso-test-s-isothermic-refused");
-  EXPECT_THROW(qiso::run_optimize_stage(p, out), std::runtime_error);
 }

@@ -25,8 +25,10 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace CGAL {
@@ -247,6 +249,23 @@ struct S_isothermic_report
   std::size_t faces_with_incircle = 0;
   Least_squares_optimizer_report optimization; ///< what the optimizer did, with the energy history
   double seconds = 0; ///< wall-clock time
+
+  /// Empty when the optimisation converged, or ended with every inner-quad residual at most
+  /// 1e-4 and the mesh within 0.05 bounding-box diagonals of the reference; otherwise one
+  /// sentence saying how far it got. A quad mesh far from a curvature-line net (of a scanned
+  /// surface, say) cannot become S-isothermic near the surface, and the mesh alone does not
+  /// show it.
+  std::string warning() const
+  {
+    const double worst = std::max({after.planarity.max, after.incircle.max, after.touch.max});
+    if(optimization.converged || (worst <= 1e-4 && max_distance_after <= 0.05)) return std::string();
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "the S-isothermic optimisation stopped (%s) with inner-quad residuals up to %.1e, the mesh up to "
+                  "%.2g bounding-box diagonals off the input: it found no S-isothermic mesh near the surface",
+                  optimization.stop_reason.c_str(), worst, max_distance_after);
+    return text;
+  }
 };
 
 /// \ingroup PkgQuasiisothermicLayoutRef
@@ -267,21 +286,17 @@ struct S_isothermic_report
 /// its border is where its freedom lies. Triangles (at cones of index +1/2) take part
 /// with their incircles; faces with more than four vertices are kept planar.
 ///
-/// Measured on curvature-line grids of 1000 quads (Enneper, catenoid, torus, paraboloid,
-/// ellipsoid): 11 to 12 iterations to residuals below 1e-11, the distance to the input
-/// not increased.
-///
-/// \tparam SparseLinearAlgebraWithFactorTraits see `Least_squares_optimizer`
 /// \tparam PolygonMesh a model of `FaceListGraph` and `EdgeListGraph` with a writable
 ///         vertex point map
 /// \tparam TriangleMesh a model of `FaceListGraph` with triangle faces
 /// \param pm the quad mesh, optimized in place
 /// \param reference the surface to stay close to
 /// \param options the weights of the terms, the iteration and the user's further energies
-/// \param np_pm optional `vertex_point_map`, `vertex_index_map` and `geom_traits` of `pm`
+/// \param np_pm optional `vertex_point_map`, `vertex_index_map` and `geom_traits` of `pm`, and
+///        `sparse_linear_solver`, a model of `SparseLinearAlgebraWithFactorTraits_d` for the
+///        normal equations (<b>%Default:</b> `Default_sparse_cholesky_solver_traits`)
 /// \param np_reference optional `vertex_point_map` of `reference`
-template <class SparseLinearAlgebraWithFactorTraits = Default_sparse_cholesky_solver_traits, class PolygonMesh,
-          class TriangleMesh, class NamedParameters1 = parameters::Default_named_parameters,
+template <class PolygonMesh, class TriangleMesh, class NamedParameters1 = parameters::Default_named_parameters,
           class NamedParameters2 = parameters::Default_named_parameters>
 S_isothermic_report optimize_s_isothermic(PolygonMesh& pm, const TriangleMesh& reference,
                                           const S_isothermic_options& options = S_isothermic_options(),
@@ -379,7 +394,9 @@ S_isothermic_report optimize_s_isothermic(PolygonMesh& pm, const TriangleMesh& r
   lm.soft_weight_floor = options.closeness_floor;
   lm.variable_block_size = 3;
   lm.variable_scale = internal::mean_edge_length(pm, vpm);
-  Least_squares_optimizer<SparseLinearAlgebraWithFactorTraits> optimizer(lm);
+  using Solver_traits = typename GetSolver<NamedParameters1, Default_sparse_cholesky_solver_traits>::type;
+  Least_squares_optimizer<Solver_traits> optimizer(
+    lm, choose_parameter<Solver_traits>(get_parameter(np_pm, internal_np::sparse_linear_solver)));
   const Eigen::VectorXd x_before = x;
   report.optimization = optimizer(sum, x);
   for(Eigen::Index i = 0; i < x.size() / 3; ++i)

@@ -5,6 +5,7 @@
 #define CGAL_QUASIISOTHERMIC_LAYOUT_PLACE_CONES_AT_UMBILICS_H
 
 #include <CGAL/Quasiisothermic_layout/Cone.h>
+#include <CGAL/Quasiisothermic_layout/Inserted_vertex.h>
 #include <CGAL/Quasiisothermic_layout/curvature_line_singularities.h>
 
 #include <CGAL/boost/graph/Euler_operations.h>
@@ -47,24 +48,11 @@ struct Umbilic_placement_parameters
 
 /// \ingroup PkgQuasiisothermicLayoutRef
 ///
-/// A vertex that `place_cones_at_umbilics()` inserted: its point is the affine combination of
-/// `corners` with `weights` (one weight is 0 when an edge was split), so data given per vertex
-/// (curvatures, directions) can be interpolated to it.
-template <class VertexDescriptor>
-struct Inserted_cone_vertex
-{
-  VertexDescriptor vertex;                ///< the new vertex, which carries the cone
-  std::array<VertexDescriptor, 3> corners; ///< the corners of the triangle it lies in
-  std::array<double, 3> weights;          ///< its barycentric coordinates there
-};
-
-/// \ingroup PkgQuasiisothermicLayoutRef
-///
 /// What `place_cones_at_umbilics()` did.
 template <class VertexDescriptor>
 struct Umbilic_placement_report
 {
-  std::vector<Inserted_cone_vertex<VertexDescriptor>> inserted; ///< the new vertices
+  std::vector<Inserted_vertex<VertexDescriptor>> inserted; ///< the new vertices, each carrying a cone
   std::size_t face_splits = 0;    ///< umbilics inside a triangle, which was split into three
   std::size_t edge_splits = 0;    ///< umbilics on an interior edge, which was split
   std::size_t moved_to_corner = 0; ///< cones moved to the vertex at their umbilic

@@ -4,6 +4,8 @@
 #ifndef CGAL_QUASIISOTHERMIC_LAYOUT_SPLIT_BOUNDARY_SLIVERS_H
 #define CGAL_QUASIISOTHERMIC_LAYOUT_SPLIT_BOUNDARY_SLIVERS_H
 
+#include <CGAL/Quasiisothermic_layout/Inserted_vertex.h>
+
 #include <CGAL/boost/graph/Euler_operations.h>
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/boost/graph/iterator.h>
@@ -21,19 +23,6 @@
 
 namespace CGAL {
 namespace Quasiisothermic_layout {
-
-/// \ingroup PkgQuasiisothermicLayoutRef
-///
-/// A vertex that `split_boundary_slivers()` inserted: the midpoint of the boundary edge from
-/// `source` to `target`, so that data given per vertex (curvatures, directions) can be
-/// interpolated to it.
-template <class VertexDescriptor>
-struct Boundary_split_vertex
-{
-  VertexDescriptor vertex; ///< the new vertex, on the boundary
-  VertexDescriptor source; ///< one end of the edge it split
-  VertexDescriptor target; ///< the other end
-};
 
 /// \ingroup PkgQuasiisothermicLayoutRef
 ///
@@ -56,9 +45,11 @@ struct Boundary_split_vertex
 /// \param max_opposite_angle the largest angle (radians) opposite a boundary edge that is kept
 /// \param np optional `vertex_point_map`
 ///
-/// \returns the inserted vertices, in the order of insertion
+/// \returns the inserted vertices, in the order of insertion: each the midpoint of the
+///          first two of its corners (weights 1/2, 1/2, 0), the third the corner opposite
+///          the edge it split
 template <class TriangleMesh, class NamedParameters = parameters::Default_named_parameters>
-std::vector<Boundary_split_vertex<typename boost::graph_traits<TriangleMesh>::vertex_descriptor>>
+std::vector<Inserted_vertex<typename boost::graph_traits<TriangleMesh>::vertex_descriptor>>
 split_boundary_slivers(TriangleMesh& tm, double max_opposite_angle = 150.0 * CGAL_PI / 180.0,
                        const NamedParameters& np = parameters::default_values())
 {
@@ -84,7 +75,7 @@ split_boundary_slivers(TriangleMesh& tm, double max_opposite_angle = 150.0 * CGA
     return dot < cos_max * std::sqrt(ca * cb);
   };
 
-  std::vector<Boundary_split_vertex<vertex_descriptor>> inserted;
+  std::vector<Inserted_vertex<vertex_descriptor>> inserted;
   for(int round = 0; round < 4; ++round)
   {
     std::vector<halfedge_descriptor> slivers;
@@ -93,7 +84,7 @@ split_boundary_slivers(TriangleMesh& tm, double max_opposite_angle = 150.0 * CGA
     if(slivers.empty()) break;
     for(halfedge_descriptor h : slivers)
     {
-      const vertex_descriptor a = source(h, tm), b = target(h, tm);
+      const vertex_descriptor a = source(h, tm), b = target(h, tm), c = target(next(h, tm), tm);
       const auto midpoint = CGAL::midpoint(get(vpm, a), get(vpm, b));
       // split_edge returns the halfedge from a to the new vertex, followed by h; the new
       // edge joins the new vertex to the corner opposite the boundary edge.
@@ -101,7 +92,7 @@ split_boundary_slivers(TriangleMesh& tm, double max_opposite_angle = 150.0 * CGA
       CGAL::Euler::split_face(to_new, next(h, tm), tm);
       const vertex_descriptor v = target(to_new, tm);
       put(vpm, v, midpoint);
-      inserted.push_back({v, a, b});
+      inserted.push_back({v, {a, b, c}, {0.5, 0.5, 0.0}});
     }
   }
   return inserted;

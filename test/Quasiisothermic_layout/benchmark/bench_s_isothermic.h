@@ -108,7 +108,8 @@ void run_with(const Config& config, Table& table)
                                        : Quad_grids::isothermic_chart_grid(c.surface, c.quads);
       counters["quads"] = double(quads.number_of_faces());
       const double cpu = cpu_seconds();
-      const QL::S_isothermic_report report = QL::optimize_s_isothermic<Solver>(quads, reference);
+      const QL::S_isothermic_report report = QL::optimize_s_isothermic(quads, reference, QL::S_isothermic_options(),
+                                                                           CGAL::parameters::sparse_linear_solver(Solver()));
       const double cpu_per_iteration = (cpu_seconds() - cpu) / std::max(1, report.optimization.iterations);
       const Factorization_times f = factorization_seconds<Solver>(quads, reference);
       const double per_iteration = report.optimization.seconds / std::max(1, report.optimization.iterations);

@@ -1,29 +1,27 @@
 // Copyright (c) 2026 The Quasiisothermic_layout authors.
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
-// libFuzzer target: qiso's reader and input checks, then the first pipeline stages.
+// libFuzzer target: qiso's reader and input checks, then the first stages of the package's
+// pipeline.
 //
 // The first byte of an input selects the format (0: OFF, 1: OBJ, 2: PLY, modulo 3); the
 // rest is the file's content. An input is fine when it is refused with an Input_error; an
 // accepted input must be the checked disk qiso promises (triangulated, valid, one boundary
 // loop, Euler characteristic 1, finite coordinates, no zero-area triangle, a consistent
-// file-to-mesh vertex map). Accepted meshes then go through the stages this build of qiso
-// has, up to QISO_FUZZ_LAST_STAGE; a stage may refuse with a std::runtime_error (qiso's
-// one-line errors), while any other exception, a sanitizer report, a crash or a timeout
-// is a finding.
+// file-to-mesh vertex map). Accepted meshes then go through the stages of
+// Quasiisothermic_mesh_layout up to QISO_FUZZ_LAST_STAGE; it may refuse with a
+// std::runtime_error or a std::invalid_argument (qiso's one-line errors), while any other
+// exception, a sanitizer report, a crash or a timeout is a finding.
 
-#include "../../../src/qiso/pipeline.h"
+#include "../../../src/qiso/input_mesh.h"
 #if QISO_FUZZ_STAGES
-#include "../../../src/qiso/stages.h"
+#include "../../../src/qiso/layout.h"
 #endif
-
-#include <CGAL/Polygon_mesh_processing/measure.h>
-#include <CGAL/bounding_box.h>
 
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
+#include <stdexcept>
 #include <string>
 
 #ifndef QISO_FUZZ_LAST_STAGE
@@ -81,45 +79,22 @@ void check_accepted(const qiso::Input_mesh& input)
 }
 
 #if QISO_FUZZ_STAGES
-// What qiso's main does between reading and the first stage.
-void describe(qiso::Pipeline& p)
+void run_stages(qiso::Input_mesh& input)
 {
-  const qiso::Mesh& m = p.input.mesh;
-  double length = 0;
-  for(auto e : edges(m)) length += CGAL::Polygon_mesh_processing::edge_length(e, m);
-  p.mean_edge_length = length / double(m.number_of_edges());
-  const auto box = CGAL::bbox_3(m.points().begin(), m.points().end());
-  p.bbox_diagonal = std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
-                              CGAL::square(box.zmax() - box.zmin()));
-}
-
-void run_stages(qiso::Input_mesh&& input)
-{
-  static const std::filesystem::path work = [] {
-    std::string pattern = (std::filesystem::temp_directory_path() / "qiso-fuzz-XXXXXX").string();
-    if(!::mkdtemp(pattern.data())) std::abort();
-    return std::filesystem::path(pattern);
-  }();
-  qiso::Pipeline p;
-  p.options.quiet = true;
-  p.options.threads = 1;
-  p.options.last_stage = qiso::Stage(QISO_FUZZ_LAST_STAGE);
-  p.progress = qiso::Progress(true);
-  p.input = std::move(input);
-  describe(p);
-  qiso::Output_files out(work / "out");
-  for(int s = 0; s <= QISO_FUZZ_LAST_STAGE; ++s)
+  qiso::QL::Quasiisothermic_layout_options options;
+  options.last_stage = qiso::QL::Pipeline_stage(QISO_FUZZ_LAST_STAGE);
+  qiso::Layout layout(input.mesh);
+  try
   {
-    qiso::Stage_function stage = qiso::stage_function(qiso::Stage(s));
-    if(!stage) continue; // not in this build
-    try
-    {
-      stage(p, out);
-    }
-    catch(const std::runtime_error&)
-    {
-      return; // a refusal with a message, as qiso reports it
-    }
+    layout.compute(options);
+  }
+  catch(const std::runtime_error&)
+  {
+    // a refusal with a message, as qiso reports it
+  }
+  catch(const std::invalid_argument&)
+  {
+    // a mesh the method cannot take, named
   }
 }
 #endif
@@ -143,7 +118,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   check_accepted(input);
 #if QISO_FUZZ_STAGES
-  if(input.mesh.number_of_vertices() <= QISO_FUZZ_MAX_STAGE_VERTICES) run_stages(std::move(input));
+  if(input.mesh.number_of_vertices() <= QISO_FUZZ_MAX_STAGE_VERTICES) run_stages(input);
 #endif
   return 0;
 }

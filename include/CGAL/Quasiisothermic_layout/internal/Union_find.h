@@ -26,6 +26,13 @@ public:
 
   std::size_t size() const { return parent_.size(); }
 
+  /// Makes `n` singletons again, reusing the storage.
+  void reset(std::size_t n)
+  {
+    parent_.resize(n);
+    std::iota(parent_.begin(), parent_.end(), 0);
+  }
+
   /// The representative of the set of `x`.
   int find(int x)
   {

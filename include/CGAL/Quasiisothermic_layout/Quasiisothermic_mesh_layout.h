@@ -1,0 +1,698 @@
+// Copyright (c) 2026 The Quasiisothermic_layout authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+
+#ifndef CGAL_QUASIISOTHERMIC_LAYOUT_QUASIISOTHERMIC_MESH_LAYOUT_H
+#define CGAL_QUASIISOTHERMIC_LAYOUT_QUASIISOTHERMIC_MESH_LAYOUT_H
+
+#include <CGAL/Quasiisothermic_layout/Cone.h>
+#include <CGAL/Quasiisothermic_layout/Discrete_conformal_map_solver.h>
+#include <CGAL/Quasiisothermic_layout/Inserted_vertex.h>
+#include <CGAL/Quasiisothermic_layout/Normal_cycle_curvature_estimator.h>
+#include <CGAL/Quasiisothermic_layout/Quasiisothermic_parameterization.h>
+#include <CGAL/Quasiisothermic_layout/Sparse_cholesky_solver_traits.h>
+#include <CGAL/Quasiisothermic_layout/boundary_angles.h>
+#include <CGAL/Quasiisothermic_layout/curvature_line_angles.h>
+#include <CGAL/Quasiisothermic_layout/curvature_line_singularities.h>
+#include <CGAL/Quasiisothermic_layout/extract_quad_mesh.h>
+#include <CGAL/Quasiisothermic_layout/incircles.h>
+#include <CGAL/Quasiisothermic_layout/internal/Stopwatch.h>
+#include <CGAL/Quasiisothermic_layout/internal/constants.h>
+#include <CGAL/Quasiisothermic_layout/interpolate_principal_curvatures.h>
+#include <CGAL/Quasiisothermic_layout/modulus.h>
+#include <CGAL/Quasiisothermic_layout/optimize_s_isothermic.h>
+#include <CGAL/Quasiisothermic_layout/place_cones_at_umbilics.h>
+#include <CGAL/Quasiisothermic_layout/principal_curvatures.h>
+#include <CGAL/Quasiisothermic_layout/seamless_layout.h>
+#include <CGAL/Quasiisothermic_layout/split_boundary_slivers.h>
+
+#include <CGAL/Default.h>
+#include <CGAL/Kernel_traits.h>
+#include <CGAL/boost/graph/copy_face_graph.h>
+#include <CGAL/boost/graph/helpers.h>
+#include <CGAL/boost/graph/iterator.h>
+#include <CGAL/boost/graph/properties.h>
+
+#include <boost/graph/graph_traits.hpp>
+#include <boost/property_map/property_map.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <optional>
+#include <type_traits>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace CGAL {
+namespace Quasiisothermic_layout {
+
+namespace internal {
+
+// The linear algebra of a ConformalSolver: its Solver_traits when it has one.
+template <class Solver, class = void>
+struct Solver_traits_of
+{
+  using type = Default_sparse_cholesky_solver_traits;
+};
+template <class Solver>
+struct Solver_traits_of<Solver, std::void_t<typename Solver::Solver_traits>>
+{
+  using type = typename Solver::Solver_traits;
+};
+
+} // namespace internal
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
+/// The stages of `Quasiisothermic_mesh_layout`, in the order they run.
+enum class Pipeline_stage
+{
+  curvature, ///< principal curvatures and directions, and the edge angles \f$\alpha\f$
+  layout,    ///< boundary angles, cones, conformal map, cut, seamless integer-grid layout
+  remesh,    ///< the quad mesh along the integer grid lines
+  optimize   ///< the S-isothermic optimisation and the incircles
+};
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
+/// The name of a stage: "curvature", "layout", "remesh" or "optimize".
+inline const char* stage_name(Pipeline_stage stage)
+{
+  switch(stage)
+  {
+  case Pipeline_stage::curvature: return "curvature";
+  case Pipeline_stage::layout: return "layout";
+  case Pipeline_stage::remesh: return "remesh";
+  case Pipeline_stage::optimize: return "optimize";
+  }
+  return "?";
+}
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
+/// Where the cones of the layout come from.
+enum class Cone_choice
+{
+  automatic, ///< the singularities of the curvature line field (`detect_curvature_line_cones()`)
+  none,      ///< no cone: the boundary angles must turn by \f$2\pi\chi\f$ on their own
+  given      ///< the cones of `Quasiisothermic_mesh_layout::set_cones()`
+};
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
+/// Where the automatic cones of positive curvature go.
+enum class Cone_placement
+{
+  /// On a vertex inserted at the umbilic located for the cone (`place_cones_at_umbilics()`).
+  umbilic,
+  /// On the vertex the detection chose, the nearest to the umbilic.
+  nearest_vertex
+};
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
+/// The options of `Quasiisothermic_mesh_layout`: one member per step, each the options
+/// type of the function that does the step.
+struct Quasiisothermic_layout_options
+{
+  Quasiisothermic_layout_options() { s_isothermic.incircle_faces = Incircle_faces::inner; }
+
+  /// The last stage that runs.
+  Pipeline_stage last_stage = Pipeline_stage::optimize;
+  /// The principal curvature estimator (`estimate_principal_curvatures()`). With the normal
+  /// cycle, the edge angles come from its tensor at the edge midpoints, as in the paper.
+  Principal_curvature_options curvature;
+  /// Boundary triangles whose angle opposite the boundary edge exceeds this (radians) are
+  /// split first (`split_boundary_slivers()`); \f$\pi\f$ splits none.
+  double max_boundary_opposite_angle = 150.0 * internal::pi / 180.0;
+  /// Where the cones come from.
+  Cone_choice cones = Cone_choice::automatic;
+  /// Where automatic cones of positive curvature go.
+  Cone_placement cone_placement = Cone_placement::umbilic;
+  /// The lengths of the cone detection (`detect_curvature_line_cones()`).
+  Curvature_line_singularity_parameters cone_detection;
+  /// The snapping of `place_cones_at_umbilics()`.
+  Umbilic_placement_parameters umbilic_placement;
+  /// When the seamless correction folds triangles (automatic cones closer to each other
+  /// than the grid resolves cannot all sit on half-integer points), the cones are detected
+  /// again with the cancellation radius times 8/3 and the smoothing length times 1.5, at
+  /// most this many times.
+  std::size_t max_cone_detection_coarsenings = 2;
+  /// The grid: its spacing or the number of cells (`Quasiisothermic_parameterization`).
+  Parameterization_options grid;
+  /// The weights of the seamless correction (`make_seamless()`).
+  Seamless_layout_parameters seamless;
+  /// The quad extraction (`extract_quad_mesh()`).
+  Quad_extraction_options quad_extraction;
+  /// The S-isothermic optimisation (`optimize_s_isothermic()`); touching incircles on the
+  /// inner faces by default, the border panels being cells trimmed by the boundary.
+  S_isothermic_options s_isothermic;
+};
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
+/// What the automatic cone detection of `Quasiisothermic_mesh_layout` did.
+template <class VertexDescriptor>
+struct Cone_detection_report
+{
+  Curvature_line_cones<VertexDescriptor> detection; ///< the cones found, before placement
+  bool placed_at_umbilics = false;                  ///< whether `Cone_placement::umbilic` was used
+  Umbilic_placement_report<VertexDescriptor> placement; ///< what the placement did
+  /// The times the cones were detected again on a coarser scale (see
+  /// `Quasiisothermic_layout_options::max_cone_detection_coarsenings`).
+  std::size_t coarsenings = 0;
+  Curvature_line_singularity_parameters parameters; ///< the lengths of the last detection
+  /// \f$\sum|k_{max}-k_{min}| / \sum(|k_{max}|+|k_{min}|)\f$ over the vertices: how well the
+  /// curvature lines are defined at all (below 0.1 the surface is nearly umbilic).
+  double relative_anisotropy = 0;
+  /// When the relative anisotropy is below 0.1: that the cones follow the noise of the
+  /// estimate there (else empty).
+  std::string note;
+  /// Gauss-Bonnet of the layout metric with the cones found (paper eq. 5), radians.
+  double gauss_bonnet_residual = 0;
+  double seconds = 0; ///< the detections and placements, all rounds
+};
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
+/// What `Quasiisothermic_mesh_layout::compute()` did: the reports of its steps, each as the
+/// step's function returns it, and what the pipeline measured between them. A member is
+/// meaningful when its stage ran (`stages_run`).
+template <class VertexDescriptor>
+struct Quasiisothermic_layout_report
+{
+  std::vector<Pipeline_stage> stages_run; ///< the stages that ran, in order
+  std::array<double, 4> stage_seconds{{0, 0, 0, 0}}; ///< wall-clock time per stage, by `Pipeline_stage`
+
+  // curvature
+  Principal_curvature_report curvature; ///< the estimation
+  bool alpha_from_edge_tensors = false; ///< the edge angles come from the normal cycle at edge midpoints
+
+  // layout
+  std::size_t split_boundary_slivers = 0; ///< boundary edges split first
+  Cone_choice cone_choice = Cone_choice::automatic; ///< where the cones came from
+  /// The cones of the layout: the given ones in their order, the automatic ones sorted by vertex.
+  std::vector<Cone<VertexDescriptor>> cones;
+  /// When the cones are automatic: how they were found.
+  std::optional<Cone_detection_report<VertexDescriptor>> cone_detection;
+  Parameterization_report parameterization; ///< the boundary angles, the conformal map, the layout
+  /// The seamless correction, when the layout has cuts.
+  std::optional<Seamless_layout_report> seamless;
+  /// RMS residual of the log scale factors refitted to the corrected layout (`refit_log_scale()`).
+  double log_scale_refit_rms = 0;
+  Modulus_statistics modulus; ///< the quasiisothermic modulus against the estimated directions
+
+  // remesh
+  Quad_mesh_extraction_report<VertexDescriptor> quad_extraction; ///< the quad mesh
+  /// Mean length of the edges of whole (untrimmed) cells of the quad mesh, input units.
+  double mean_quad_edge_length = 0;
+  long quad_mesh_euler_characteristic = 0; ///< V - E + F of the quad mesh
+
+  // optimize
+  S_isothermic_report s_isothermic; ///< the optimisation
+  std::size_t incircles = 0;        ///< faces of the result with an incircle
+
+  /// Conditions the results do not show by themselves (a nearly umbilic surface, an
+  /// optimisation that found no S-isothermic mesh near the surface), one sentence each.
+  std::vector<std::string> warnings;
+
+  /// The wall-clock time of `stage`.
+  double seconds(Pipeline_stage stage) const { return stage_seconds[std::size_t(stage)]; }
+  /// Whether `stage` ran.
+  bool ran(Pipeline_stage stage) const
+  {
+    return std::find(stages_run.begin(), stages_run.end(), stage) != stages_run.end();
+  }
+};
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
+/// Is told when a stage of `Quasiisothermic_mesh_layout::compute()` starts and ends, e.g. to
+/// show progress or measure memory. Derive from it and override what you need.
+struct Quasiisothermic_layout_visitor
+{
+  virtual ~Quasiisothermic_layout_visitor() = default;
+  /// `stage` starts.
+  virtual void stage_started(Pipeline_stage /* stage */) {}
+  /// `stage` ended after `seconds`.
+  virtual void stage_finished(Pipeline_stage /* stage */, double /* seconds */) {}
+};
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
+/// The whole method of Sechelmann, R&ouml;rig and Bobenko (2012): from a triangulated disk to
+/// a quad mesh along its principal curvature lines and to an S-isothermic mesh, every
+/// decision made here, each step done by the package function named below.
+///
+/// `compute()` runs the stages up to `Quasiisothermic_layout_options::last_stage`:
+/// 1. *curvature*: principal curvatures and directions (`estimate_principal_curvatures()`,
+///    or `Normal_cycle_curvature_estimator` with its edge tensors), and the line angle
+///    \f$\alpha\f$ of every edge (`compute_curvature_line_angles()`, paper eq. 1);
+/// 2. *layout*: boundary triangles flat across their boundary edge are split
+///    (`split_boundary_slivers()`); the cones are given, none, or found at the
+///    singularities of the curvature line field with the total that the boundary angles
+///    require (`compute_boundary_angles()`, `detect_curvature_line_cones()`), the positive
+///    ones then moved onto vertices inserted at their umbilics (`place_cones_at_umbilics()`);
+///    every inserted vertex gets curvatures by one rule (`interpolate_principal_curvatures()`)
+///    and its edges their \f$\alpha\f$; the quasiisothermic parameterization
+///    (`Quasiisothermic_parameterization`) is corrected onto the integer grid
+///    (`make_seamless()`), and where that folds triangles the cones are detected again on a
+///    coarser scale; the log scale factors are refitted to the corrected layout
+///    (`refit_log_scale()`), and the modulus measured (`compute_modulus()`);
+/// 3. *remesh*: the quad mesh along the integer grid lines (`extract_quad_mesh()`), checked
+///    against the layout's cuts and cones;
+/// 4. *optimize*: a copy of it made S-isothermic near the input (`optimize_s_isothermic()`)
+///    and its incircles (`compute_incircles()`).
+///
+/// The split and the placement insert vertices into the input mesh (on its triangles: the
+/// surface does not change); they come after the existing vertices for `Surface_mesh`. The
+/// per-element results are property maps of the input mesh, which must outlive this object.
+///
+/// \tparam TriangleMesh a model of `MutableFaceGraph`, `FaceListGraph`, `EdgeListGraph` and
+///         `HalfedgeListGraph` with triangle faces: an oriented disk
+/// \tparam PolygonMesh a model of `MutableFaceGraph` and `FaceListGraph` for the quad meshes.
+///         <b>%Default:</b> `TriangleMesh`
+/// \tparam SolverTraits a model of `SparseLinearAlgebraWithFactorTraits_d`: the linear
+///         algebra of every step (the conformal solver's fallback, the seamless correction,
+///         the refit, the S-isothermic optimisation).
+///         <b>%Default:</b> the `Solver_traits` of `ConformalSolver` when given, else
+///         `Default_sparse_cholesky_solver_traits`
+/// \tparam ConformalSolver a model of `ConformalSolver`.
+///         <b>%Default:</b> `Discrete_conformal_map_solver<TriangleMesh, SolverTraits>`
+/// \tparam VertexPointMap a read-write property map from the vertices of `TriangleMesh` to
+///         its points. <b>%Default:</b> the internal point map
+template <class TriangleMesh, class PolygonMesh = TriangleMesh, class SolverTraits = Default,
+          class ConformalSolver = Default, class VertexPointMap = Default>
+class Quasiisothermic_mesh_layout
+{
+  using Graph_traits = boost::graph_traits<TriangleMesh>;
+
+public:
+  /// \name Types
+  /// @{
+  using vertex_descriptor = typename Graph_traits::vertex_descriptor;     ///< a vertex of the mesh
+  using halfedge_descriptor = typename Graph_traits::halfedge_descriptor; ///< a halfedge of the mesh
+  using edge_descriptor = typename Graph_traits::edge_descriptor;         ///< an edge of the mesh
+  using face_descriptor = typename Graph_traits::face_descriptor;         ///< a face of the mesh
+  /// The vertex point map.
+  using Vertex_point_map =
+    typename Default::Get<VertexPointMap, typename boost::property_map<TriangleMesh, vertex_point_t>::type>::type;
+  using Point_3 = typename boost::property_traits<Vertex_point_map>::value_type; ///< the point type
+  using Geom_traits = typename Kernel_traits<Point_3>::Kernel;                   ///< its kernel
+  using Vector_3 = typename Geom_traits::Vector_3;                               ///< a direction
+  using Point_2 = typename Geom_traits::Point_2;                                 ///< a point of the layout
+  /// The conformal solver.
+  using Conformal_solver = typename Default::Get<
+    ConformalSolver,
+    Discrete_conformal_map_solver<TriangleMesh, typename Default::Get<SolverTraits, Default_sparse_cholesky_solver_traits>::type>>::type;
+  /// The linear algebra.
+  using Solver_traits = typename Default::Get<SolverTraits, typename internal::Solver_traits_of<Conformal_solver>::type>::type;
+  using Cone_type = Cone<vertex_descriptor>;                          ///< a cone
+  using Report = Quasiisothermic_layout_report<vertex_descriptor>;    ///< what `compute()` did
+  using Options = Quasiisothermic_layout_options;                     ///< the options
+  /// A face of the S-isothermic mesh with its incircle.
+  using Incircle = std::pair<typename boost::graph_traits<PolygonMesh>::face_descriptor,
+                             Face_incircle<typename GetGeomTraits<PolygonMesh>::type>>;
+
+  /// A property map from the vertices of the mesh to `double`.
+  using Vertex_scalar_map = typename boost::property_map<TriangleMesh, dynamic_vertex_property_t<double>>::type;
+  /// A property map from the vertices of the mesh to `Vector_3`.
+  using Vertex_vector_map = typename boost::property_map<TriangleMesh, dynamic_vertex_property_t<Vector_3>>::type;
+  /// A property map from the edges of the mesh to `double`.
+  using Edge_scalar_map = typename boost::property_map<TriangleMesh, dynamic_edge_property_t<double>>::type;
+  /// A property map from the edges of the mesh to `char`, nonzero on the marked edges (a
+  /// `bool` map would not work on every mesh model: OpenMesh has no `bool&` to hand out).
+  using Edge_flag_map = typename boost::property_map<TriangleMesh, dynamic_edge_property_t<char>>::type;
+  /// A property map from the halfedges of the mesh to `Point_2`.
+  using Halfedge_uv_map = typename boost::property_map<TriangleMesh, dynamic_halfedge_property_t<Point_2>>::type;
+  /// @}
+
+  /// \name Creation
+  /// @{
+
+  /// The layout of `tm`, with its internal point map.
+  explicit Quasiisothermic_mesh_layout(TriangleMesh& tm) : Quasiisothermic_mesh_layout(tm, get(vertex_point, tm)) {}
+
+  /// The layout of `tm` with the points `vpm`, the conformal solver `solver` and the linear
+  /// algebra `traits`.
+  Quasiisothermic_mesh_layout(TriangleMesh& tm, Vertex_point_map vpm, Conformal_solver solver = Conformal_solver(),
+                              Solver_traits traits = Solver_traits())
+    : tm_(tm), vpm_(vpm), conformal_solver_(std::move(solver)), solver_traits_(std::move(traits))
+  {}
+  /// @}
+
+  /// \name Settings
+  /// @{
+
+  /// The cones used with `Cone_choice::given`: interior vertices with curvature
+  /// \f$\pm\pi\f$ (at most \f$\pi\f$, not 0), adding up to what the boundary angles require.
+  void set_cones(std::vector<Cone_type> cones) { given_cones_ = std::move(cones); }
+  Conformal_solver& conformal_solver() { return conformal_solver_; } ///< the conformal solver
+  Solver_traits& solver_traits() { return solver_traits_; }          ///< the linear algebra
+  /// @}
+
+  /// \name Computation
+  /// @{
+
+  /// Runs the stages up to `options.last_stage` and returns what they did. `visitor` is told
+  /// when each stage starts and ends.
+  ///
+  /// \throws std::invalid_argument for a mesh the method cannot take (not a triangulated
+  ///         disk, invalid given cones, invalid options), with the reason; the exceptions of
+  ///         the steps for numerical failure (`Gauss_bonnet_error`, `Conformal_map_error`,
+  ///         `Quad_extraction_error`, `std::runtime_error`). The results are then undefined;
+  ///         the mesh may have the vertices inserted so far.
+  const Report& compute(const Options& options = Options(), Quasiisothermic_layout_visitor&& visitor = {})
+  {
+    return compute(options, visitor);
+  }
+
+  /// The same with a visitor kept by the caller.
+  const Report& compute(const Options& options, Quasiisothermic_layout_visitor& visitor)
+  {
+    report_ = Report();
+    quads_.clear();
+    s_isothermic_.clear();
+    incircles_.clear();
+    const std::array<void (Quasiisothermic_mesh_layout::*)(const Options&), 4> stages{
+      {&Quasiisothermic_mesh_layout::run_curvature_stage, &Quasiisothermic_mesh_layout::run_layout_stage,
+       &Quasiisothermic_mesh_layout::run_remesh_stage, &Quasiisothermic_mesh_layout::run_optimize_stage}};
+    for(std::size_t s = 0; s <= std::size_t(options.last_stage); ++s)
+    {
+      const Pipeline_stage stage = Pipeline_stage(s);
+      visitor.stage_started(stage);
+      const internal::Stopwatch watch;
+      (this->*stages[s])(options);
+      report_.stage_seconds[s] = watch.seconds();
+      report_.stages_run.push_back(stage);
+      visitor.stage_finished(stage, report_.stage_seconds[s]);
+    }
+    return report_;
+  }
+  /// @}
+
+  /// \name Results
+  /// Each valid once its stage ran.
+  /// @{
+  TriangleMesh& mesh() const { return tm_; }                  ///< the input mesh, with its inserted vertices
+  Vertex_point_map vertex_point_map() const { return vpm_; }   ///< its points
+  const Report& report() const { return report_; }             ///< what `compute()` did
+  Vertex_scalar_map kmax() const { return curvature_.kmax; }   ///< maximal principal curvature per vertex
+  Vertex_scalar_map kmin() const { return curvature_.kmin; }   ///< minimal principal curvature per vertex
+  Vertex_vector_map dmax() const { return curvature_.dmax; }   ///< unit direction of maximal curvature
+  Vertex_vector_map dmin() const { return curvature_.dmin; }   ///< unit direction of minimal curvature
+  Edge_scalar_map alpha() const { return curvature_.alpha; }   ///< line angle of every edge (paper eq. 1)
+  /// The cones of the layout (`Quasiisothermic_layout_report::cones`).
+  const std::vector<Cone_type>& cones() const { return report_.cones; }
+  /// The seamless layout: per non-border halfedge `h` the corner of `target(h)` in `face(h)`,
+  /// the quad grid lines at the integers.
+  Halfedge_uv_map uv() const { return layout_.uv; }
+  Vertex_scalar_map log_scale() const { return layout_.log_scale; } ///< log scale factors of the layout
+  Edge_flag_map seams() const { return layout_.seam; }             ///< the cut graph: nonzero on its edges
+  Edge_scalar_map modulus() const { return layout_.modulus; }      ///< the quasiisothermic modulus per edge
+  const PolygonMesh& quad_mesh() const { return quads_; }          ///< the quad mesh before the optimisation
+  const PolygonMesh& s_isothermic_mesh() const { return s_isothermic_; } ///< the optimised mesh
+  const std::vector<Incircle>& incircles() const { return incircles_; }  ///< the incircles of the optimised mesh
+  /// @}
+
+private:
+  struct Curvature_maps
+  {
+    Vertex_scalar_map kmax, kmin;
+    Vertex_vector_map dmax, dmin;
+    Edge_scalar_map alpha;
+  };
+  struct Layout_maps
+  {
+    Halfedge_uv_map uv;
+    Vertex_scalar_map log_scale;
+    Edge_flag_map seam;
+    Edge_scalar_map modulus;
+  };
+
+  // ---- the stages -------------------------------------------------------------------------
+
+  void run_curvature_stage(const Options& options)
+  {
+    curvature_ = Curvature_maps{get(dynamic_vertex_property_t<double>(), tm_), get(dynamic_vertex_property_t<double>(), tm_),
+                                get(dynamic_vertex_property_t<Vector_3>(), tm_),
+                                get(dynamic_vertex_property_t<Vector_3>(), tm_), get(dynamic_edge_property_t<double>(), tm_)};
+    estimate_curvature(options.curvature);
+    check_curvature_is_finite();
+  }
+
+  void run_layout_stage(const Options& options)
+  {
+    if(options.cones == Cone_choice::given) report_.cones = given_cones_;
+    report_.cone_choice = options.cones;
+    internal::check_triangulated_disk(tm_);
+    split_slivers(options.max_boundary_opposite_angle);
+
+    Curvature_line_singularity_parameters detection = options.cone_detection;
+    const std::size_t max_coarsenings =
+      options.cones == Cone_choice::automatic ? options.max_cone_detection_coarsenings : 0;
+    for(std::size_t coarsening = 0;; ++coarsening)
+    {
+      if(options.cones == Cone_choice::automatic) detect_cones(options, detection, coarsening);
+      lay_out(options);
+      const bool folded = report_.seamless && report_.seamless->flipped_triangles > 0;
+      if(!folded || coarsening == max_coarsenings) break;
+      detection.cancellation_radius *= 8.0 / 3.0;
+      detection.smoothing_length *= 1.5;
+    }
+    if(report_.seamless)
+      report_.log_scale_refit_rms = refit_log_scale(tm_, layout_.uv, layout_.log_scale,
+                                                    parameters::vertex_point_map(vpm_).sparse_linear_solver(solver_traits_));
+    report_.modulus = compute_modulus(tm_, curvature_.alpha, layout_.uv, layout_.modulus);
+  }
+
+  void run_remesh_stage(const Options& options)
+  {
+    check_seams_match_layout();
+    report_.quad_extraction = extract_quad_mesh(tm_, layout_.uv, layout_.log_scale, quads_, options.quad_extraction,
+                                                parameters::vertex_point_map(vpm_));
+    check_cones_match_layout();
+    measure_quad_mesh();
+  }
+
+  void run_optimize_stage(const Options& options)
+  {
+    if(num_faces(quads_) == 0) throw std::runtime_error("the quad mesh is empty: there is nothing to optimise");
+    CGAL::copy_face_graph(quads_, s_isothermic_);
+    report_.s_isothermic = optimize_s_isothermic(s_isothermic_, tm_, options.s_isothermic,
+                                                 parameters::sparse_linear_solver(solver_traits_),
+                                                 parameters::vertex_point_map(vpm_));
+    incircles_ = compute_incircles(s_isothermic_, options.s_isothermic.incircle_tolerance);
+    report_.incircles = incircles_.size();
+    const std::string warning = report_.s_isothermic.warning();
+    if(!warning.empty()) report_.warnings.push_back(warning);
+  }
+
+  // ---- curvature ----------------------------------------------------------------------------
+
+  // The estimate per vertex, and alpha per edge: from the vertex directions, or with the
+  // normal cycle from its tensor at the edge midpoints (the paper's choice).
+  void estimate_curvature(const Principal_curvature_options& options)
+  {
+    if(options.method == Principal_curvature_method::normal_cycle)
+    {
+      Normal_cycle_options o;
+      o.radius = options.radius;
+      const Normal_cycle_curvature_estimator<TriangleMesh, Parallel_if_available_tag, Vertex_point_map, Geom_traits>
+        estimator(tm_, o, vpm_);
+      report_.curvature = estimator.estimate_all(curvature_.kmax, curvature_.kmin, curvature_.dmax, curvature_.dmin);
+      auto edge_dmax = get(dynamic_edge_property_t<Vector_3>(), tm_);
+      estimator.estimate_all_edges(edge_dmax);
+      compute_curvature_line_angles_from_edge_lines(tm_, edge_dmax, curvature_.alpha, parameters::vertex_point_map(vpm_));
+      report_.alpha_from_edge_tensors = true;
+    }
+    else
+    {
+      report_.curvature = estimate_principal_curvatures(tm_, curvature_.kmax, curvature_.kmin, curvature_.dmax,
+                                                        curvature_.dmin, options, parameters::vertex_point_map(vpm_));
+      compute_curvature_line_angles(tm_, curvature_.dmax, curvature_.alpha, parameters::vertex_point_map(vpm_));
+    }
+  }
+
+  void check_curvature_is_finite() const
+  {
+    std::size_t index = 0;
+    for(vertex_descriptor v : vertices(tm_))
+    {
+      const Vector_3 d = get(curvature_.dmax, v);
+      for(double x : {double(get(curvature_.kmax, v)), double(get(curvature_.kmin, v)), CGAL::to_double(d.x()),
+                      CGAL::to_double(d.y()), CGAL::to_double(d.z())})
+        if(!std::isfinite(x))
+          throw std::runtime_error("curvature estimation produced a non-finite value at vertex " + std::to_string(index));
+      ++index;
+    }
+    for(edge_descriptor e : edges(tm_))
+      if(!std::isfinite(get(curvature_.alpha, e)))
+        throw std::runtime_error("the curvature line angle of an edge is not finite");
+  }
+
+  // Inserted vertices get curvatures by the one rule, the edges around them their alpha from
+  // the vertex directions (the only edges that are new or changed).
+  void give_curvature_to(const std::vector<Inserted_vertex<vertex_descriptor>>& inserted)
+  {
+    if(inserted.empty()) return;
+    interpolate_principal_curvatures(inserted, curvature_.kmax, curvature_.kmin, curvature_.dmax, curvature_.dmin);
+    auto from_vertices = get(dynamic_edge_property_t<double>(), tm_);
+    compute_curvature_line_angles(tm_, curvature_.dmax, from_vertices, parameters::vertex_point_map(vpm_));
+    for(const auto& i : inserted)
+      for(halfedge_descriptor h : halfedges_around_target(i.vertex, tm_))
+        put(curvature_.alpha, edge(h, tm_), get(from_vertices, edge(h, tm_)));
+  }
+
+  // ---- layout ---------------------------------------------------------------------------------
+
+  void split_slivers(double max_opposite_angle)
+  {
+    const auto inserted = split_boundary_slivers(tm_, max_opposite_angle, parameters::vertex_point_map(vpm_));
+    give_curvature_to(inserted);
+    report_.split_boundary_slivers = inserted.size();
+  }
+
+  // The cones of the curvature line field with the total the boundary angles require, the
+  // positive ones placed at their umbilics.
+  void detect_cones(const Options& options, const Curvature_line_singularity_parameters& detection,
+                    std::size_t coarsening)
+  {
+    const internal::Stopwatch watch;
+    auto theta = get(dynamic_vertex_property_t<double>(), tm_);
+    const Boundary_angles_summary boundary =
+      compute_boundary_angles(tm_, curvature_.alpha, theta, parameters::vertex_point_map(vpm_));
+    Cone_detection_report<vertex_descriptor> r;
+    r.detection = detect_curvature_line_cones(tm_, curvature_.kmax, curvature_.kmin, curvature_.dmax, curvature_.alpha,
+                                              boundary.required_cone_curvature_over_pi, detection,
+                                              parameters::vertex_point_map(vpm_));
+    r.parameters = detection;
+    r.coarsenings = coarsening;
+    report_.cones = r.detection.cones;
+    if(options.cone_placement == Cone_placement::umbilic)
+    {
+      r.placed_at_umbilics = true;
+      r.placement = place_cones_at_umbilics(tm_, report_.cones, r.detection.umbilics, options.umbilic_placement,
+                                            parameters::vertex_point_map(vpm_));
+      give_curvature_to(r.placement.inserted);
+    }
+    std::sort(report_.cones.begin(), report_.cones.end(),
+              [](const Cone_type& a, const Cone_type& b) { return a.vertex < b.vertex; });
+    const double pi = internal::pi;
+    r.gauss_bonnet_residual = total_curvature_over_pi(report_.cones) * pi + boundary.boundary_curvature -
+                              2 * pi * boundary.euler_characteristic;
+    double anisotropy = 0, magnitude = 0;
+    for(vertex_descriptor v : vertices(tm_))
+    {
+      anisotropy += std::abs(get(curvature_.kmax, v) - get(curvature_.kmin, v));
+      magnitude += std::abs(get(curvature_.kmax, v)) + std::abs(get(curvature_.kmin, v));
+    }
+    r.relative_anisotropy = magnitude > 0 ? anisotropy / magnitude : 0;
+    if(r.relative_anisotropy < 0.1)
+      r.note = "the surface is nearly umbilic: its curvature lines are ill-defined and the cones follow the noise of "
+               "the estimate";
+    r.seconds = watch.seconds() + (report_.cone_detection ? report_.cone_detection->seconds : 0.0);
+    report_.cone_detection = std::move(r);
+  }
+
+  // The parameterization with the cones, corrected onto the integer grid when it has cuts.
+  void lay_out(const Options& options)
+  {
+    layout_ = Layout_maps{get(dynamic_halfedge_property_t<Point_2>(), tm_), get(dynamic_vertex_property_t<double>(), tm_),
+                          get(dynamic_edge_property_t<char>(), tm_), get(dynamic_edge_property_t<double>(), tm_)};
+    report_.seamless.reset();
+    // A temporary: its solver's factorization is released before the seamless correction
+    // factorizes its own system.
+    report_.parameterization =
+      Quasiisothermic_parameterization<TriangleMesh, Conformal_solver>(options.grid, conformal_solver_)
+        .parameterize(tm_, curvature_.alpha, report_.cones, layout_.uv, layout_.log_scale, layout_.seam,
+                      parameters::vertex_point_map(vpm_));
+    if(report_.parameterization.seam_edges > 0)
+      report_.seamless = make_seamless(tm_, layout_.uv, layout_.seam, report_.cones, options.seamless,
+                                       parameters::sparse_linear_solver(solver_traits_));
+  }
+
+  // ---- remesh ---------------------------------------------------------------------------------
+
+  // An edge off the cut graph must have the same corners on both sides.
+  void check_seams_match_layout() const
+  {
+    for(edge_descriptor e : edges(tm_))
+    {
+      if(is_border(e, tm_) || get(layout_.seam, e)) continue;
+      const halfedge_descriptor h = halfedge(e, tm_), o = opposite(h, tm_);
+      const Point_2 a[2] = {get(layout_.uv, h), get(layout_.uv, prev(h, tm_))};
+      const Point_2 b[2] = {get(layout_.uv, prev(o, tm_)), get(layout_.uv, o)};
+      for(int i = 0; i < 2; ++i)
+      {
+        const double x = CGAL::to_double(a[i].x()), y = CGAL::to_double(a[i].y());
+        const double scale = std::max({1.0, std::abs(x), std::abs(y)});
+        if(std::max(std::abs(x - CGAL::to_double(b[i].x())), std::abs(y - CGAL::to_double(b[i].y()))) > 1e-6 * scale)
+          throw std::runtime_error("an edge off the cut graph has different layout coordinates on its two sides");
+      }
+    }
+  }
+
+  // The vertices where the quad extraction found the charts turning must be the cones.
+  void check_cones_match_layout() const
+  {
+    const auto& found = report_.quad_extraction.cones;
+    for(const auto& c : found)
+    {
+      const auto it = std::find_if(report_.cones.begin(), report_.cones.end(),
+                                   [&](const Cone_type& k) { return k.vertex == c.vertex; });
+      if(it == report_.cones.end())
+        throw std::runtime_error("the layout turns its charts around a vertex that is not a cone");
+      if(double(it->curvature_over_pi) != c.curvature_over_pi)
+        throw std::runtime_error("a cone of curvature " + std::to_string(it->curvature_over_pi) +
+                                 " pi has a different curvature in the layout");
+    }
+    for(const Cone_type& k : report_.cones)
+      if(std::none_of(found.begin(), found.end(), [&](const auto& c) { return c.vertex == k.vertex; }))
+        throw std::runtime_error("a cone is not a cone of the layout: its charts do not turn around it");
+  }
+
+  void measure_quad_mesh()
+  {
+    using Quad_halfedge = typename boost::graph_traits<PolygonMesh>::halfedge_descriptor;
+    using Quad_face = typename boost::graph_traits<PolygonMesh>::face_descriptor;
+    const auto qpm = get_const_property_map(vertex_point, quads_);
+    std::set<Quad_face> trimmed;
+    for(Quad_face f : faces(quads_))
+      for(Quad_halfedge h : halfedges_around_face(halfedge(f, quads_), quads_))
+        if(is_border(opposite(h, quads_), quads_)) trimmed.insert(f);
+    double length = 0;
+    std::size_t count = 0;
+    for(auto e : edges(quads_))
+    {
+      const Quad_halfedge h = halfedge(e, quads_);
+      if(is_border_edge(h, quads_) || trimmed.count(face(h, quads_)) || trimmed.count(face(opposite(h, quads_), quads_)))
+        continue;
+      length += std::sqrt(CGAL::to_double(CGAL::squared_distance(get(qpm, source(h, quads_)), get(qpm, target(h, quads_)))));
+      ++count;
+    }
+    report_.mean_quad_edge_length = count > 0 ? length / double(count) : 0.0;
+    report_.quad_mesh_euler_characteristic =
+      long(num_vertices(quads_)) - long(num_edges(quads_)) + long(num_faces(quads_));
+  }
+
+  TriangleMesh& tm_;
+  Vertex_point_map vpm_;
+  Conformal_solver conformal_solver_;
+  Solver_traits solver_traits_;
+  std::vector<Cone_type> given_cones_;
+  Report report_;
+  Curvature_maps curvature_;
+  Layout_maps layout_;
+  PolygonMesh quads_, s_isothermic_;
+  std::vector<Incircle> incircles_;
+};
+
+} // namespace Quasiisothermic_layout
+} // namespace CGAL
+
+#endif // CGAL_QUASIISOTHERMIC_LAYOUT_QUASIISOTHERMIC_MESH_LAYOUT_H
