@@ -258,6 +258,15 @@ struct Surface
   bool isothermic = false;
   Domain domain;
   std::function<Jet3(const Jet&, const Jet&)> chart;
+  /// Where every direction is principal (a spherical part): the principal directions are
+  /// not defined there. Null when the surface has no such region.
+  std::function<bool(const Vec2&)> umbilic_region;
+  /// In the umbilic region, the line field that continues the principal directions of its
+  /// surroundings (the parallels of a capsule's cap), as the reference of the layout there;
+  /// null when nothing continues (a whole sphere cap).
+  std::function<Vec3(const Vec2&)> continued_dmax;
+
+  bool is_umbilic(const Vec2& p) const { return umbilic_region && umbilic_region(p); }
 
   Chart_point evaluate(double s, double t) const
   {
@@ -311,9 +320,30 @@ inline Jet roof_height(const Jet& x, const Jet& y)
   return height;
 }
 
+/// The unit sphere through its inverse stereographic projection from the south pole: a
+/// conformal chart, and every direction is principal.
+inline Jet3 sphere_chart(const Jet& s, const Jet& t)
+{
+  const Jet q = 1.0 + s * s + t * t;
+  return {2.0 * s / q, 2.0 * t / q, (2.0 - q) / q};
+}
+
+/// A capsule of radius 1: the upper unit hemisphere (the stereographic chart for rho = |(s,t)|
+/// <= 1) on a vertical cylinder wall (rho in [1, 1 + height], at depth rho - 1 below the
+/// equator). The two charts join with their first derivatives at rho = 1.
+inline Jet3 capsule_chart(const Jet& s, const Jet& t)
+{
+  if(std::hypot(s.v, t.v) <= 1) return sphere_chart(s, t);
+  const Jet rho = sqrt(s * s + t * t);
+  return {s / rho, t / rho, 1.0 - rho};
+}
+
 /// The named reference surfaces. Isothermic charts: enneper, enneper-polygon, catenoid,
 /// catenoid-polygon, torus, torus-polygon. Two umbilics: paraboloid, ellipsoid. Roof-like
-/// field with lemons and stars over a non-convex footprint: roof.
+/// field with lemons and stars over a non-convex footprint: roof. Nearly umbilic: the
+/// near-sphere, an ellipsoid cap of semi-axes 1.06, 1, 0.95. Umbilic everywhere: the
+/// sphere-cap, z >= 0.35 of the unit sphere. Umbilic in part: the capsule, a hemisphere on a
+/// cylinder wall of height 1.5.
 inline Surface make_surface(const std::string& name)
 {
   Surface S;
@@ -361,6 +391,30 @@ inline Surface make_surface(const std::string& name)
       });
     };
     S.domain = Domain::disk(Vec2(0, 0), 0.8 * a, 0.8 * b);
+  }
+  else if(name == "near-sphere")
+  {
+    const double a = 1.06, b = 1.0, c = 0.95;
+    S.chart = [a, b, c](const Jet& x, const Jet& y) {
+      return graph_chart(x, y, [a, b, c](const Jet& u, const Jet& v) {
+        return c * sqrt(1.0 - u * u * (1 / (a * a)) - v * v * (1 / (b * b)));
+      });
+    };
+    S.domain = Domain::disk(Vec2(0, 0), 0.75 * a, 0.75 * b);
+  }
+  else if(name == "sphere-cap")
+  {
+    // z = (2 - q)/q >= 0.35 for q = 1 + rho^2 <= 2/1.35.
+    S.chart = sphere_chart;
+    S.domain = Domain::disk(Vec2(0, 0), std::sqrt(2 / 1.35 - 1));
+    S.umbilic_region = [](const Vec2&) { return true; };
+  }
+  else if(name == "capsule")
+  {
+    S.chart = capsule_chart;
+    S.domain = Domain::disk(Vec2(0, 0), 2.5);
+    S.umbilic_region = [](const Vec2& p) { return p.norm() < 1; };
+    S.continued_dmax = [](const Vec2& p) { return Vec3(-p.y(), p.x(), 0).normalized(); };
   }
   else if(name == "roof")
   {
@@ -491,7 +545,10 @@ struct Reference_mesh
   std::vector<std::array<int, 3>> triangles; // counterclockwise in (s,t)
   std::vector<Vec2> parameters;              // (s,t) of every vertex
   std::vector<Principal_frame> frames;       // exact principal frame of every vertex
-  std::vector<Umbilic> umbilics;             // exact umbilics inside the domain
+  std::vector<Umbilic> umbilics;             // exact isolated umbilics inside the domain
+  /// Per vertex: it lies in an umbilic region, where `frames` holds the continued field (or
+  /// any tangent frame) with kmax = kmin.
+  std::vector<char> umbilic;
 
   double mean_edge_length() const
   {
@@ -728,9 +785,24 @@ inline Reference_mesh make_reference_mesh(const Surface& S, int target_vertices,
   {
     Chart_point c = S.evaluate(p.x(), p.y());
     mesh.points.push_back(c.X);
-    mesh.frames.push_back(principal_frame(c));
+    Principal_frame f = principal_frame(c);
+    mesh.umbilic.push_back(S.is_umbilic(p) ? 1 : 0);
+    if(mesh.umbilic.back())
+    {
+      // Every direction is principal: the frame of the continued field, or of e1.
+      const double k = 0.5 * (f.kmax + f.kmin);
+      f.kmax = f.kmin = k;
+      if(S.continued_dmax && p.norm() > 0) f.dmax = S.continued_dmax(p);
+      f.dmax = (f.dmax - f.dmax.dot(f.normal) * f.normal).normalized();
+      f.dmin = f.dmax.cross(f.normal);
+      Eigen::Matrix<double, 3, 2> J;
+      J.col(0) = c.Xs;
+      J.col(1) = c.Xt;
+      f.dmax_st = (J.transpose() * J).ldlt().solve(J.transpose() * f.dmax);
+    }
+    mesh.frames.push_back(f);
   }
-  mesh.umbilics = find_umbilics(S);
+  if(!S.umbilic_region) mesh.umbilics = find_umbilics(S);
   return mesh;
 }
 
