@@ -363,13 +363,12 @@ TEST(Curvature, FastJetFitAgreesWithCgalMongeFitting)
   {
     const Reference_mesh& ref = reference("roof", 1000, noise);
     const Mesh m = to_mesh(ref);
-    const QL::internal::Indexed_triangle_mesh indexed =
-      QL::internal::make_indexed_triangle_mesh(m, get(CGAL::vertex_point, m), get(CGAL::vertex_index, m));
+    const QL::internal::Indexed_triangle_mesh indexed = QL::internal::make_indexed_triangle_mesh(m);
     QL::internal::Neighbourhood_gatherer gatherer(indexed);
-    std::vector<QL::internal::Index> ring;
+    std::vector<int> ring;
     double worst_angle = 0, worst_relative = 0;
     for(int fit_degree = 2; fit_degree <= 4; ++fit_degree)
-      for(QL::internal::Index v = 0; v < indexed.number_of_vertices(); v += 7)
+      for(int v = 0; v < int(indexed.number_of_vertices()); v += 7)
       {
         gatherer.k_ring(v, 3, ring);
         std::vector<Local::Point_3> points;

@@ -4,9 +4,9 @@
 #ifndef CGAL_QUASIISOTHERMIC_LAYOUT_ADAPTIVE_JET_CURVATURE_ESTIMATOR_H
 #define CGAL_QUASIISOTHERMIC_LAYOUT_ADAPTIVE_JET_CURVATURE_ESTIMATOR_H
 
-#include <CGAL/Quasiisothermic_layout/internal/Indexed_triangle_mesh.h>
 #include <CGAL/Quasiisothermic_layout/internal/Local_jet_fit.h>
 #include <CGAL/Quasiisothermic_layout/internal/curvature_estimation.h>
+#include <CGAL/Quasiisothermic_layout/internal/vertex_neighbourhoods.h>
 #include <CGAL/Quasiisothermic_layout/principal_curvature_types.h>
 
 #include <CGAL/Default.h>
@@ -192,7 +192,8 @@ public:
     : tm_(tm), vim_(CGAL::get_initialized_vertex_index_map(tm)), options_(options), gt_(gt)
   {
     check_options();
-    mesh_ = internal::make_indexed_triangle_mesh(tm, vpm, vim_);
+    mesh_ = internal::make_indexed_triangle_mesh(tm, CGAL::parameters::vertex_point_map(vpm).vertex_index_map(vim_),
+                                                internal::Vertex_order::morton);
     h_ = mesh_.mean_edge_length;
     if(options_.radius > 0) radii_.push_back(options_.radius * h_);
     else
@@ -208,7 +209,7 @@ public:
   Frame principal_frame(vertex_descriptor v) const
   {
     Scratch s(mesh_);
-    return internal::to_frame<Vector_3>(fit_vertex(mesh_.internal_index[get(vim_, v)], s).frame);
+    return internal::to_frame<Vector_3>(fit_vertex(mesh_.vertex_of_input[get(vim_, v)], s).frame);
   }
 
   /// Estimates the principal curvatures and directions at every vertex and writes them
@@ -221,9 +222,9 @@ public:
     std::vector<Vertex_result> results(mesh_.number_of_vertices());
     internal::for_each_index<ConcurrencyTag>(
       results.size(), [&] { return Scratch(mesh_); },
-      [&](std::size_t i, Scratch& s) { results[i] = fit_vertex(internal::Index(i), s); });
+      [&](std::size_t i, Scratch& s) { results[i] = fit_vertex(int(i), s); });
     std::vector<internal::Principal_frame_d> frames(results.size());
-    for(std::size_t i = 0; i < results.size(); ++i) frames[mesh_.input_index[i]] = results[i].frame;
+    for(std::size_t i = 0; i < results.size(); ++i) frames[mesh_.input_vertex[i]] = results[i].frame;
     internal::write_frames<Vector_3>(tm_, vim_, frames, kmax, kmin, dmax, dmin);
 
     Principal_curvature_report report;
@@ -256,7 +257,7 @@ private:
   {
     explicit Scratch(const internal::Indexed_triangle_mesh& m) : gatherer(m) {}
     internal::Neighbourhood_gatherer gatherer;
-    std::vector<internal::Index> ball;
+    std::vector<int> ball;
     std::vector<internal::Adaptive_candidate> candidates;
     std::vector<int> order;
   };
@@ -280,11 +281,11 @@ private:
       throw std::invalid_argument("adaptive jet fitting: the confidence width must be positive");
   }
 
-  internal::Local_frame frame_at(internal::Index v) const
+  internal::Local_frame frame_at(int v) const
   {
     Eigen::Vector3d n = mesh_.vertex_normal(v);
     if(n.squaredNorm() == 0)
-      throw std::invalid_argument("curvature estimation: vertex " + std::to_string(mesh_.input_index[v]) +
+      throw std::invalid_argument("curvature estimation: vertex " + std::to_string(mesh_.input_vertex[v]) +
                                   " has no normal (its triangles have no area)");
     return internal::Local_frame::from_normal(mesh_.points[v], n);
   }
@@ -300,13 +301,13 @@ private:
     internal::for_each_index<ConcurrencyTag>(
       variances.size(), [&] { return Scratch(mesh_); },
       [&](std::size_t i, Scratch& s) {
-        const internal::Index v = internal::Index(i);
+        const int v = int(i);
         const Eigen::Vector3d n = mesh_.vertex_normal(v);
         if(n.squaredNorm() == 0) return;
         const internal::Local_frame frame = internal::Local_frame::from_normal(mesh_.points[v], n);
         s.gatherer.ball(v, radius, s.ball);
         internal::Height_jet_normal_equations eq(radius);
-        for(internal::Index u : s.ball)
+        for(int u : s.ball)
         {
           const Eigen::Vector3d p = frame.local(mesh_.points[u]);
           eq.add(p.x(), p.y(), p.z());
@@ -326,10 +327,10 @@ private:
     setup_seconds_ = watch.seconds();
   }
 
-  Vertex_result fit_vertex(internal::Index v, Scratch& s) const
+  Vertex_result fit_vertex(int v, Scratch& s) const
   {
     const internal::Local_frame frame = frame_at(v);
-    const internal::Index seed[1] = {v};
+    const int seed[1] = {v};
     s.gatherer.start_ball(mesh_.points[v], seed, s.ball);
     s.candidates.clear();
     internal::Height_jet_normal_equations eq(radii_.back());
@@ -390,7 +391,7 @@ private:
         }
         if(chosen < 0 && s.gatherer.exhausted())
           throw std::invalid_argument("curvature estimation: the mesh part around vertex " +
-                                      std::to_string(mesh_.input_index[v]) +
+                                      std::to_string(mesh_.input_vertex[v]) +
                                       " has only " + std::to_string(s.ball.size()) +
                                       " vertices, too few for a quadratic fit");
       }

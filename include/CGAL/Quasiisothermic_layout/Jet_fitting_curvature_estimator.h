@@ -4,9 +4,9 @@
 #ifndef CGAL_QUASIISOTHERMIC_LAYOUT_JET_FITTING_CURVATURE_ESTIMATOR_H
 #define CGAL_QUASIISOTHERMIC_LAYOUT_JET_FITTING_CURVATURE_ESTIMATOR_H
 
-#include <CGAL/Quasiisothermic_layout/internal/Indexed_triangle_mesh.h>
 #include <CGAL/Quasiisothermic_layout/internal/Local_jet_fit.h>
 #include <CGAL/Quasiisothermic_layout/internal/curvature_estimation.h>
+#include <CGAL/Quasiisothermic_layout/internal/vertex_neighbourhoods.h>
 #include <CGAL/Quasiisothermic_layout/principal_curvature_types.h>
 
 #include <CGAL/Default.h>
@@ -102,24 +102,25 @@ public:
       throw std::invalid_argument("jet fitting: needs at least 1 ring, got " + std::to_string(options_.rings));
     if(!(options_.radius >= 0) || !std::isfinite(options_.radius))
       throw std::invalid_argument("jet fitting: the radius must be a non-negative number of edge lengths");
-    mesh_ = internal::make_indexed_triangle_mesh(tm, vpm, vim_);
+    mesh_ = internal::make_indexed_triangle_mesh(tm, CGAL::parameters::vertex_point_map(vpm).vertex_index_map(vim_),
+                                                internal::Vertex_order::morton);
   }
 
   /// The principal frame at `v`.
   Frame principal_frame(vertex_descriptor v) const
   {
     Scratch s(mesh_);
-    return internal::to_frame<Vector_3>(fit_vertex(mesh_.internal_index[get(vim_, v)], s).frame);
+    return internal::to_frame<Vector_3>(fit_vertex(mesh_.vertex_of_input[get(vim_, v)], s).frame);
   }
 
   /// The vertices of the neighbourhood that the fit at `v` uses, `v` first.
   std::vector<vertex_descriptor> neighbourhood(vertex_descriptor v) const
   {
     Scratch s(mesh_);
-    gather(mesh_.internal_index[get(vim_, v)], s);
+    gather(mesh_.vertex_of_input[get(vim_, v)], s);
     std::vector<vertex_descriptor> by_index(num_vertices(tm_)), result;
     for(vertex_descriptor u : vertices(tm_)) by_index[get(vim_, u)] = u;
-    for(internal::Index i : s.points) result.push_back(by_index[mesh_.input_index[i]]);
+    for(int i : s.points) result.push_back(by_index[mesh_.input_vertex[i]]);
     return result;
   }
 
@@ -132,12 +133,12 @@ public:
     std::vector<Vertex_result> results(mesh_.number_of_vertices());
     internal::for_each_index<ConcurrencyTag>(
       results.size(), [&] { return Scratch(mesh_); },
-      [&](std::size_t i, Scratch& s) { results[i] = fit_vertex(internal::Index(i), s); });
+      [&](std::size_t i, Scratch& s) { results[i] = fit_vertex(int(i), s); });
     std::vector<internal::Principal_frame_d> frames(results.size());
     Principal_curvature_report report;
     for(std::size_t i = 0; i < results.size(); ++i)
     {
-      frames[mesh_.input_index[i]] = results[i].frame;
+      frames[mesh_.input_vertex[i]] = results[i].frame;
       if(results[i].enlarged) ++report.enlarged_neighbourhoods;
     }
     internal::write_frames<Vector_3>(tm_, vim_, frames, kmax, kmin, dmax, dmin);
@@ -161,7 +162,7 @@ private:
   {
     explicit Scratch(const internal::Indexed_triangle_mesh& m) : gatherer(m) {}
     internal::Neighbourhood_gatherer gatherer;
-    std::vector<internal::Index> points;
+    std::vector<int> points;
     std::vector<Local_kernel::Point_3> coordinates;
   };
 
@@ -174,7 +175,7 @@ private:
   // The neighbourhood of v with at least twice as many points as the jet has
   // coefficients (or all it can reach, if that is still enough for a fit); returns whether
   // it had to be enlarged.
-  bool gather(internal::Index v, Scratch& s) const
+  bool gather(int v, Scratch& s) const
   {
     const std::size_t coefficients = std::size_t(internal::jet_size(options_.degree));
     const std::size_t needed = 2 * coefficients;
@@ -182,7 +183,7 @@ private:
     if(options_.radius > 0)
     {
       double radius = options_.radius * mesh_.mean_edge_length;
-      const internal::Index seed[1] = {v};
+      const int seed[1] = {v};
       s.gatherer.start_ball(mesh_.points[v], seed, s.points);
       s.gatherer.grow_to(radius, s.points);
       while(s.points.size() < needed && !s.gatherer.exhausted())
@@ -206,26 +207,26 @@ private:
       }
     }
     if(s.points.size() <= coefficients)
-      throw std::invalid_argument("jet fitting: the mesh part around vertex " + std::to_string(mesh_.input_index[v]) +
+      throw std::invalid_argument("jet fitting: the mesh part around vertex " + std::to_string(mesh_.input_vertex[v]) +
                                   " has only " + std::to_string(s.points.size()) + " vertices, a degree-" +
                                   std::to_string(options_.degree) + " jet needs more than " +
                                   std::to_string(coefficients));
     return enlarged;
   }
 
-  Vertex_result fit_vertex(internal::Index v, Scratch& s) const
+  Vertex_result fit_vertex(int v, Scratch& s) const
   {
     Vertex_result result;
     result.enlarged = gather(v, s);
     s.coordinates.clear();
-    for(internal::Index u : s.points)
+    for(int u : s.points)
     {
       const Eigen::Vector3d& p = mesh_.points[u];
       s.coordinates.emplace_back(p.x(), p.y(), p.z());
     }
     const Eigen::Vector3d n = mesh_.vertex_normal(v);
     if(n.squaredNorm() == 0)
-      throw std::invalid_argument("jet fitting: vertex " + std::to_string(mesh_.input_index[v]) +
+      throw std::invalid_argument("jet fitting: vertex " + std::to_string(mesh_.input_vertex[v]) +
                                   " has no normal (its triangles have no area)");
     Monge_fitting fitting;
     typename Monge_fitting::Monge_form form =

@@ -4,10 +4,10 @@
 #ifndef CGAL_QUASIISOTHERMIC_LAYOUT_NORMAL_CYCLE_CURVATURE_ESTIMATOR_H
 #define CGAL_QUASIISOTHERMIC_LAYOUT_NORMAL_CYCLE_CURVATURE_ESTIMATOR_H
 
-#include <CGAL/Quasiisothermic_layout/internal/Indexed_triangle_mesh.h>
 #include <CGAL/Quasiisothermic_layout/internal/Local_jet_fit.h>
 #include <CGAL/Quasiisothermic_layout/internal/ball_intersection.h>
 #include <CGAL/Quasiisothermic_layout/internal/curvature_estimation.h>
+#include <CGAL/Quasiisothermic_layout/internal/vertex_neighbourhoods.h>
 #include <CGAL/Quasiisothermic_layout/principal_curvature_types.h>
 
 #include <CGAL/Default.h>
@@ -101,11 +101,12 @@ public:
   {
     if(!(options.radius >= 0) || !std::isfinite(options.radius))
       throw std::invalid_argument("normal cycle: the radius must be a non-negative number of edge lengths");
-    mesh_ = internal::make_indexed_triangle_mesh(tm, vpm, vim_);
+    mesh_ = internal::make_indexed_triangle_mesh(tm, CGAL::parameters::vertex_point_map(vpm).vertex_index_map(vim_),
+                                                internal::Vertex_order::morton);
     radius_in_edge_lengths_ = options.radius > 0 ? options.radius : 4.0;
     radius_ = radius_in_edge_lengths_ * mesh_.mean_edge_length;
     dihedral_angles_.resize(mesh_.number_of_edges());
-    for(std::size_t e = 0; e < dihedral_angles_.size(); ++e) dihedral_angles_[e] = mesh_.dihedral_angle(e);
+    for(std::size_t e = 0; e < dihedral_angles_.size(); ++e) dihedral_angles_[e] = dihedral_angle(int(e));
   }
 
   /// The radius of the averaging ball, in mesh units.
@@ -115,8 +116,8 @@ public:
   Frame principal_frame(vertex_descriptor v) const
   {
     Scratch s(mesh_);
-    const internal::Index i = mesh_.internal_index[get(vim_, v)];
-    const internal::Index seed[1] = {i};
+    const int i = mesh_.vertex_of_input[get(vim_, v)];
+    const int seed[1] = {i};
     return internal::to_frame<Vector_3>(tensor_frame(mesh_.points[i], seed, s));
   }
 
@@ -124,9 +125,9 @@ public:
   Frame principal_frame(edge_descriptor e) const
   {
     Scratch s(mesh_);
-    const internal::Index a = mesh_.internal_index[get(vim_, source(halfedge(e, tm_), tm_))];
-    const internal::Index b = mesh_.internal_index[get(vim_, target(halfedge(e, tm_), tm_))];
-    const internal::Index seeds[2] = {a, b};
+    const int a = mesh_.vertex_of_input[get(vim_, source(halfedge(e, tm_), tm_))];
+    const int b = mesh_.vertex_of_input[get(vim_, target(halfedge(e, tm_), tm_))];
+    const int seeds[2] = {a, b};
     return internal::to_frame<Vector_3>(tensor_frame(0.5 * (mesh_.points[a] + mesh_.points[b]), seeds, s));
   }
 
@@ -140,8 +141,8 @@ public:
     internal::for_each_index<ConcurrencyTag>(
       frames.size(), [&] { return Scratch(mesh_); },
       [&](std::size_t i, Scratch& s) {
-        const internal::Index seed[1] = {internal::Index(i)};
-        frames[mesh_.input_index[i]] = tensor_frame(mesh_.points[i], seed, s);
+        const int seed[1] = {int(i)};
+        frames[mesh_.input_vertex[i]] = tensor_frame(mesh_.points[i], seed, s);
       });
     internal::write_frames<Vector_3>(tm_, vim_, frames, kmax, kmin, dmax, dmin);
     Principal_curvature_report report;
@@ -163,11 +164,12 @@ public:
       directions.size(), [&] { return Scratch(mesh_); },
       [&](std::size_t e, Scratch& s) {
         const auto& ends = mesh_.edge_vertices[e];
-        const internal::Index seeds[2] = {ends[0], ends[1]};
+        const int seeds[2] = {ends[0], ends[1]};
         directions[e] = tensor_frame(0.5 * (mesh_.points[ends[0]] + mesh_.points[ends[1]]), seeds, s).dmax;
       });
-    std::size_t k = 0; // the indexed copy numbers the edges in the order of edges(tm)
-    for(edge_descriptor e : edges(tm_)) put(edge_dmax, e, internal::to_vector<Vector_3>(directions[k++]));
+    internal::for_each_edge_with_id(tm_, CGAL::parameters::default_values(), [&](edge_descriptor e, std::size_t i) {
+      put(edge_dmax, e, internal::to_vector<Vector_3>(directions[i]));
+    });
   }
 
 private:
@@ -177,35 +179,47 @@ private:
   {
     explicit Scratch(const internal::Indexed_triangle_mesh& m) : gatherer(m) {}
     internal::Neighbourhood_gatherer gatherer;
-    std::vector<internal::Index> vertices, triangles, edges;
+    std::vector<int> vertices, faces, edges;
   };
+
+  // The signed dihedral angle at edge e: positive where the surface bends towards its
+  // normal (the face orientation), zero on the border.
+  double dihedral_angle(int e) const
+  {
+    if(mesh_.is_border_edge(e)) return 0;
+    const Eigen::Vector3d n0 = mesh_.face_area_normal(mesh_.edge_sides[std::size_t(e)][0] / 3).normalized();
+    const Eigen::Vector3d n1 = mesh_.face_area_normal(mesh_.edge_sides[std::size_t(e)][1] / 3).normalized();
+    const auto& ends = mesh_.edge_vertices[std::size_t(e)];
+    const Eigen::Vector3d along = (mesh_.points[std::size_t(ends[1])] - mesh_.points[std::size_t(ends[0])]).normalized();
+    return std::atan2(-n0.cross(n1).dot(along), n0.dot(n1));
+  }
 
   template <class SeedRange>
   internal::Principal_frame_d tensor_frame(const Eigen::Vector3d& centre, const SeedRange& seeds, Scratch& s) const
   {
     s.gatherer.start_ball(centre, seeds, s.vertices);
     s.gatherer.grow_to(radius_, s.vertices);
-    s.gatherer.incident_triangles(s.vertices, s.triangles);
-    s.gatherer.edges_of(s.triangles, s.edges);
+    s.gatherer.incident_faces(s.vertices, s.faces);
+    s.gatherer.edges_of(s.faces, s.edges);
 
     double area = 0;
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();
-    for(internal::Index t : s.triangles)
+    for(int f : s.faces)
     {
-      const auto& c = mesh_.triangles[t];
-      const double a = internal::triangle_area_in_ball(mesh_.points[c[0]], mesh_.points[c[1]], mesh_.points[c[2]],
-                                                       centre, radius_);
+      const auto& c = mesh_.corner_vertex[std::size_t(f)];
+      const double a = internal::triangle_area_in_ball(mesh_.points[std::size_t(c[0])], mesh_.points[std::size_t(c[1])],
+                                                       mesh_.points[std::size_t(c[2])], centre, radius_);
       if(a == 0) continue;
       area += a;
-      normal += a * mesh_.triangle_area_normal(t).normalized();
+      normal += a * mesh_.face_area_normal(f).normalized();
     }
     if(!(area > 0) || normal.squaredNorm() == 0)
       throw std::invalid_argument("normal cycle: no surface inside the ball around vertex " +
-                                  std::to_string(mesh_.input_index[*std::begin(seeds)]));
+                                  std::to_string(mesh_.input_vertex[*std::begin(seeds)]));
     normal.normalize();
 
     Eigen::Matrix3d tensor = Eigen::Matrix3d::Zero();
-    for(internal::Index e : s.edges)
+    for(int e : s.edges)
     {
       const double beta = dihedral_angles_[e];
       if(beta == 0) continue;

@@ -1,17 +1,18 @@
 // Copyright (c) 2026 The Quasiisothermic_layout authors.
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
-// A flat, index-based copy of a triangle mesh (points in double precision, triangles,
-// vertex adjacency, edges with their faces and dihedral angles) and the gathering of
-// vertex neighbourhoods on it: k-rings and the connected part of a Euclidean ball.
-// The curvature estimators visit hundreds of neighbours per vertex; on contiguous arrays
-// this is several times faster than through the graph interface.
+// The flat, integer-indexed view of a triangle mesh that the numerical kernels of the
+// package run on: the topology (corners, sides, edges, vertex stars) and the points in
+// double precision, built once from any FaceListGraph. It holds no descriptors, so that
+// code on it is not templated on the mesh; `Indexed_triangle_mesh_descriptors` maps its
+// elements back to those of the mesh it was built from.
 
 #ifndef CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_INDEXED_TRIANGLE_MESH_H
 #define CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_INDEXED_TRIANGLE_MESH_H
 
+#include <CGAL/Named_function_parameters.h>
+#include <CGAL/assertions.h>
 #include <CGAL/boost/graph/helpers.h>
-#include <CGAL/boost/graph/iterator.h>
 #include <CGAL/boost/graph/named_params_helper.h>
 #include <CGAL/number_utils.h>
 
@@ -22,83 +23,172 @@
 
 #include <algorithm>
 #include <array>
-#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace CGAL {
 namespace Quasiisothermic_layout {
 namespace internal {
 
-using Index = std::uint32_t;
-constexpr Index no_index = std::numeric_limits<Index>::max();
+/// How the vertices of an `Indexed_triangle_mesh` are numbered.
+enum class Vertex_order
+{
+  /// vertex i is the vertex of index i in the vertex index map
+  input,
+  /// along a Morton (Z-order) curve of the points, so that the vertices of a neighbourhood
+  /// are close in memory (the curvature estimators visit hundreds of them per vertex)
+  morton
+};
 
-/// The index-based copy of an oriented triangle mesh. Its vertices are stored in the
-/// order of a space-filling curve, so that neighbourhoods are close in memory;
-/// `input_index` maps them back to the indices of the input vertex index map.
+/// A triangle mesh as arrays.
+///
+/// Faces are numbered by the face index map, edges as `for_each_edge_with_id()` says,
+/// vertices as `Vertex_order` says. Side `k` of face `f`, the side with id `3 f + k`, is
+/// the `k`-th halfedge of the face (`halfedge(f)`, then `next`): it runs from corner
+/// `k + 2` to corner `k` (mod 3) and lies opposite corner `k + 1`. Corner `k` of face `f`
+/// has the id `3 f + k` too, that of the side that ends at it.
 struct Indexed_triangle_mesh
 {
-  std::vector<Index> input_index;     // internal vertex -> input vertex index
-  std::vector<Index> internal_index;  // input vertex index -> internal vertex
-  std::vector<Eigen::Vector3d> points;
-  std::vector<std::array<Index, 3>> triangles; // oriented as the input faces
-  std::vector<std::array<Index, 3>> triangle_edges; // edge of side k: (corner k, corner k+1)
+  std::vector<Eigen::Vector3d> points;    ///< per vertex
+  std::vector<int> input_vertex;          ///< per vertex: its index in the vertex index map
+  std::vector<int> vertex_of_input;       ///< the inverse permutation
+  std::vector<char> on_border;            ///< per vertex: whether a border edge ends there
 
-  // Vertex adjacency in compressed rows: the neighbours of v are
-  // neighbours[neighbour_offsets[v] .. neighbour_offsets[v + 1]).
-  std::vector<Index> neighbour_offsets, neighbours;
-  // Triangles around each vertex, in the same layout.
-  std::vector<Index> triangle_offsets, vertex_triangles;
+  std::vector<std::array<int, 3>> corner_vertex; ///< the vertex of corner k of face f
+  std::vector<std::array<int, 3>> side_edge;     ///< the edge of side k of face f
 
-  // Edges in the iteration order of edges(tm): endpoints (source, target of halfedge(e)),
-  // the face on the left of source -> target and the one on the right (no_index on the
-  // border).
-  std::vector<std::array<Index, 2>> edge_vertices;
-  std::vector<std::array<Index, 2>> edge_faces;
+  /// The two sides of every edge. Side 0 is the one of `halfedge(e)`, unless that is a
+  /// border halfedge: then it is the other one, so that side 1 is -1 exactly on the border.
+  std::vector<std::array<int, 2>> edge_sides;
+  /// The ends of every edge: the source and target of its side 0.
+  std::vector<std::array<int, 2>> edge_vertices;
 
-  std::vector<char> on_border; // per vertex
+  /// The star of vertex v, counterclockwise (the orientation of the faces): entries
+  /// `star_offsets[v] .. star_offsets[v + 1]`, entry j with the edge `star_edges[j]` from v to
+  /// `star_vertices[j]`, and `star_corners[j]` the corner of v in the face between that edge
+  /// and the next entry's. At a border vertex the star is a fan that starts at the outgoing
+  /// border edge (the border walked with the surface on the left) and ends at the incoming
+  /// one, whose entry has no corner (-1); a vertex on several fans has them one after the
+  /// other.
+  std::vector<int> star_offsets, star_vertices, star_edges, star_corners;
+
   double mean_edge_length = 0;
 
   std::size_t number_of_vertices() const { return points.size(); }
-  std::size_t number_of_edges() const { return edge_vertices.size(); }
+  std::size_t number_of_edges() const { return edge_sides.size(); }
+  std::size_t number_of_faces() const { return corner_vertex.size(); }
 
-  Eigen::Vector3d triangle_area_normal(Index t) const // |n| = twice the area
+  int edge_of(int side) const { return side_edge[std::size_t(side / 3)][std::size_t(side % 3)]; }
+  int source_of(int side) const { return corner_vertex[std::size_t(side / 3)][std::size_t((side + 2) % 3)]; }
+  int target_of(int side) const { return corner_vertex[std::size_t(side / 3)][std::size_t(side % 3)]; }
+  /// The side across the edge of `side`, -1 on the border.
+  int opposite_side(int side) const
   {
-    const auto& c = triangles[t];
-    return (points[c[1]] - points[c[0]]).cross(points[c[2]] - points[c[0]]);
+    const std::array<int, 2>& s = edge_sides[std::size_t(edge_of(side))];
+    return s[0] == side ? s[1] : s[0];
+  }
+  /// The face across side k of f, -1 on the border.
+  int face_across(int f, int k) const
+  {
+    const int o = opposite_side(3 * f + k);
+    return o < 0 ? -1 : o / 3;
+  }
+  /// The edge opposite corner k of f.
+  int edge_opposite(int f, int k) const { return side_edge[std::size_t(f)][std::size_t((k + 2) % 3)]; }
+  bool is_border_edge(int e) const { return edge_sides[std::size_t(e)][1] < 0; }
+
+  /// Twice the area of face f times its unit normal.
+  Eigen::Vector3d face_area_normal(int f) const
+  {
+    const std::array<int, 3>& c = corner_vertex[std::size_t(f)];
+    const Eigen::Vector3d& a = points[std::size_t(c[2])];
+    return (points[std::size_t(c[0])] - a).cross(points[std::size_t(c[1])] - a);
   }
 
-  /// Unit normal at `v`: the area-weighted mean of the normals of its triangles.
-  Eigen::Vector3d vertex_normal(Index v) const
+  /// The unit normal at v: the area-weighted mean of the normals of its faces (zero when
+  /// they have no area).
+  Eigen::Vector3d vertex_normal(int v) const
   {
     Eigen::Vector3d n = Eigen::Vector3d::Zero();
-    for(Index k = triangle_offsets[v]; k < triangle_offsets[v + 1]; ++k) n += triangle_area_normal(vertex_triangles[k]);
+    for(int j = star_offsets[std::size_t(v)]; j < star_offsets[std::size_t(v) + 1]; ++j)
+      if(star_corners[std::size_t(j)] >= 0) n += face_area_normal(star_corners[std::size_t(j)] / 3);
     const double length = n.norm();
     return length > 0 ? Eigen::Vector3d(n / length) : n;
   }
 
-  /// Signed dihedral angle at edge `e`: positive where the surface bends towards its
-  /// normal (the face orientation), zero on the border.
-  double dihedral_angle(std::size_t e) const
+  /// Fills the stars and the border flags from the faces and edges.
+  /// \throws std::invalid_argument when the corners of a vertex do not form fans (the mesh
+  ///         is not a manifold there)
+  void build_stars()
   {
-    const auto& f = edge_faces[e];
-    if(f[0] == no_index || f[1] == no_index) return 0;
-    const Eigen::Vector3d n0 = triangle_area_normal(f[0]).normalized();
-    const Eigen::Vector3d n1 = triangle_area_normal(f[1]).normalized();
-    const Eigen::Vector3d along = (points[edge_vertices[e][1]] - points[edge_vertices[e][0]]).normalized();
-    return std::atan2(-n0.cross(n1).dot(along), n0.dot(n1));
+    const std::size_t nv = number_of_vertices(), nc = 3 * number_of_faces();
+    // Every corner adds an entry; every fan adds one more, for its incoming border edge.
+    // A fan starts at the corner whose outgoing side (side k + 1) is on the border.
+    auto outgoing_on_border = [&](int c) { return opposite_side(3 * (c / 3) + (c + 1) % 3) < 0; };
+    star_offsets.assign(nv + 1, 0);
+    on_border.assign(nv, 0);
+    for(int c = 0; c < int(nc); ++c)
+    {
+      const int v = target_of(c);
+      star_offsets[std::size_t(v) + 1] += outgoing_on_border(c) ? 2 : 1;
+      if(outgoing_on_border(c)) on_border[std::size_t(v)] = 1;
+    }
+    for(std::size_t v = 0; v < nv; ++v) star_offsets[v + 1] += star_offsets[v];
+    star_vertices.resize(std::size_t(star_offsets[nv]));
+    star_edges.resize(star_vertices.size());
+    star_corners.resize(star_vertices.size());
+    std::vector<int> fill(star_offsets.begin(), star_offsets.end() - 1);
+    std::vector<char> visited(nc, 0);
+    // Walks from corner `start` counterclockwise: across the side into the corner (side c)
+    // to the corner of the same vertex in the next face, until the border or `start`.
+    // Several fans of one vertex are told apart by their ends; a closed star must be alone.
+    auto walk = [&](int start, bool fan) {
+      const int v = target_of(start);
+      if(!fan && fill[std::size_t(v)] != star_offsets[std::size_t(v)])
+        throw std::invalid_argument("the faces around vertex " + std::to_string(v) +
+                                    " are not one fan (the mesh is not a manifold there)");
+      for(int c = start;;)
+      {
+        if(visited[std::size_t(c)])
+          throw std::invalid_argument("the faces around vertex " + std::to_string(v) + " are not a fan");
+        visited[std::size_t(c)] = 1;
+        const int f = c / 3, k = c % 3, out = 3 * f + (k + 1) % 3;
+        const int j = fill[std::size_t(v)]++;
+        star_vertices[std::size_t(j)] = target_of(out);
+        star_edges[std::size_t(j)] = edge_of(out);
+        star_corners[std::size_t(j)] = c;
+        const int across = opposite_side(c);
+        if(across < 0)
+        {
+          const int end = fill[std::size_t(v)]++;
+          star_vertices[std::size_t(end)] = source_of(c);
+          star_edges[std::size_t(end)] = edge_of(c);
+          star_corners[std::size_t(end)] = -1;
+          return;
+        }
+        // The side across runs from v: its source, corner position + 2, is v.
+        c = 3 * (across / 3) + (across % 3 + 2) % 3;
+        if(c == start) return;
+      }
+    };
+    for(int c = 0; c < int(nc); ++c)
+      if(outgoing_on_border(c)) walk(c, true);
+    for(int c = 0; c < int(nc); ++c)
+      if(!visited[std::size_t(c)]) walk(c, false);
   }
 };
 
 /// The permutation that sorts `points` along a Morton (Z-order) curve of their bounding
 /// box, ties broken by index.
-inline std::vector<Index> morton_order(const std::vector<Eigen::Vector3d>& points)
+inline std::vector<int> morton_order(const std::vector<Eigen::Vector3d>& points)
 {
-  std::vector<Index> order(points.size());
-  for(Index i = 0; i < Index(points.size()); ++i) order[i] = i;
+  std::vector<int> order(points.size());
+  for(std::size_t i = 0; i < points.size(); ++i) order[i] = int(i);
   if(points.empty()) return order;
   Eigen::Vector3d lo = points[0], hi = points[0];
   for(const Eigen::Vector3d& p : points)
@@ -122,248 +212,156 @@ inline std::vector<Index> morton_order(const std::vector<Eigen::Vector3d>& point
     const Eigen::Vector3d q = (points[i] - lo) / extent * double((1 << 21) - 1);
     code[i] = spread(std::uint64_t(q.x())) | spread(std::uint64_t(q.y())) << 1 | spread(std::uint64_t(q.z())) << 2;
   }
-  std::sort(order.begin(), order.end(), [&](Index a, Index b) { return code[a] != code[b] ? code[a] < code[b] : a < b; });
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return code[a] != code[b] ? code[a] < code[b] : a < b; });
   return order;
 }
 
-/// Builds the indexed copy. Vertex i of the copy is the vertex whose index in `vim` is i;
-/// the mesh must be a triangle mesh (every face a triangle).
-template <class TriangleMesh, class VertexPointMap, class VertexIndexMap>
-Indexed_triangle_mesh make_indexed_triangle_mesh(const TriangleMesh& tm, VertexPointMap vpm, VertexIndexMap vim)
+/// Calls `f(e, i)` for every edge e of `tm` with its id i in an index: its value in the
+/// `edge_index_map` of `np`, or else its position in `edges(tm)`. (The default edge index
+/// map of a graph may not be usable: CGAL 5.5's for `Polyhedron_3` needs halfedge ids.)
+template <class TriangleMesh, class NamedParameters, class Function>
+void for_each_edge_with_id(const TriangleMesh& tm, const NamedParameters& np, const Function& f)
 {
-  using halfedge_descriptor = typename boost::graph_traits<TriangleMesh>::halfedge_descriptor;
-  using face_descriptor = typename boost::graph_traits<TriangleMesh>::face_descriptor;
-
-  Indexed_triangle_mesh m;
-  const std::size_t nv = num_vertices(tm);
-  if(nv >= std::size_t(no_index)) throw std::length_error("curvature estimation: too many vertices for 32-bit indices");
-  std::vector<Eigen::Vector3d> input_points(nv);
-  for(auto v : vertices(tm))
-  {
-    const auto& p = get(vpm, v);
-    input_points[get(vim, v)] = Eigen::Vector3d(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
-  }
-  m.input_index = morton_order(input_points);
-  m.internal_index.resize(nv);
-  m.points.resize(nv);
-  for(Index i = 0; i < Index(nv); ++i)
-  {
-    m.internal_index[m.input_index[i]] = i;
-    m.points[i] = input_points[m.input_index[i]];
-  }
-  auto index_of = [&](auto v) { return m.internal_index[get(vim, v)]; };
-
-  // Faces in iteration order, and the face of every non-border halfedge.
-  const auto him = CGAL::get_initialized_halfedge_index_map(tm);
-  std::vector<Index> triangle_of_halfedge(num_halfedges(tm), no_index);
-  for(face_descriptor f : faces(tm))
-  {
-    const halfedge_descriptor h = halfedge(f, tm);
-    if(next(next(next(h, tm), tm), tm) != h)
-      throw std::invalid_argument("curvature estimation needs a triangle mesh; face " +
-                                  std::to_string(m.triangles.size()) + " is not a triangle");
-    const Index t = Index(m.triangles.size());
-    m.triangles.push_back({index_of(source(h, tm)), index_of(target(h, tm)), index_of(target(next(h, tm), tm))});
-    for(halfedge_descriptor g : halfedges_around_face(h, tm)) triangle_of_halfedge[get(him, g)] = t;
-  }
-  auto triangle_of = [&](halfedge_descriptor h) { return triangle_of_halfedge[get(him, h)]; };
-
-  m.on_border.assign(nv, 0);
-  m.triangle_edges.assign(m.triangles.size(), {no_index, no_index, no_index});
-  double length = 0;
+  std::size_t position = 0;
   for(auto e : edges(tm))
   {
-    const halfedge_descriptor h = halfedge(e, tm), o = opposite(h, tm);
-    const Index a = index_of(source(h, tm)), b = index_of(target(h, tm));
-    const Index e_index = Index(m.edge_vertices.size());
-    m.edge_vertices.push_back({a, b});
-    const Index left = is_border(h, tm) ? no_index : triangle_of(h);
-    const Index right = is_border(o, tm) ? no_index : triangle_of(o);
-    m.edge_faces.push_back({left, right});
-    for(Index t : {left, right})
-    {
-      if(t == no_index) continue;
-      for(int k = 0; k < 3; ++k)
-      {
-        const Index u = m.triangles[t][k], w = m.triangles[t][(k + 1) % 3];
-        if((u == a && w == b) || (u == b && w == a)) m.triangle_edges[t][k] = e_index;
-      }
-    }
-    if(left == no_index || right == no_index) m.on_border[a] = m.on_border[b] = 1;
-    length += (m.points[a] - m.points[b]).norm();
+    if constexpr(parameters::is_default_parameter<NamedParameters, internal_np::edge_index_t>::value)
+      f(e, position++);
+    else
+      f(e, std::size_t(get(parameters::get_parameter(np, internal_np::edge_index), e)));
   }
-  m.mean_edge_length = m.edge_vertices.empty() ? 0 : length / double(m.edge_vertices.size());
+}
 
-  // Compressed adjacency.
-  m.neighbour_offsets.assign(nv + 1, 0);
-  for(const auto& e : m.edge_vertices)
+/// Builds the index of `tm`.
+///
+/// \tparam NamedParameters optional `vertex_point_map`, `vertex_index_map`,
+///         `edge_index_map` and `face_index_map` (edges without an edge index map are
+///         numbered as `for_each_edge_with_id()` says)
+///
+/// \pre every index map numbers its elements from 0 to their number minus one
+/// \throws std::invalid_argument when a face is not a triangle or the mesh is not a
+///         manifold at a vertex; std::length_error when the mesh has too many elements for
+///         `int` ids
+template <class TriangleMesh, class NamedParameters = parameters::Default_named_parameters>
+Indexed_triangle_mesh make_indexed_triangle_mesh(const TriangleMesh& tm,
+                                                 const NamedParameters& np = parameters::default_values(),
+                                                 Vertex_order order = Vertex_order::input)
+{
+  using parameters::choose_parameter;
+  using parameters::get_parameter;
+  using halfedge_descriptor = typename boost::graph_traits<TriangleMesh>::halfedge_descriptor;
+  const auto vpm = choose_parameter(get_parameter(np, internal_np::vertex_point), get_const_property_map(vertex_point, tm));
+  const auto vim = CGAL::get_initialized_vertex_index_map(tm, np);
+  const auto fim = CGAL::get_initialized_face_index_map(tm, np);
+  const std::size_t nv = num_vertices(tm), ne = num_edges(tm), nf = num_faces(tm);
+  const std::size_t largest = std::size_t(std::numeric_limits<int>::max());
+  if(nv >= largest || 2 * ne >= largest || 3 * nf >= largest)
+    throw std::length_error("the mesh has too many elements for the integer ids of its index");
+
+  Indexed_triangle_mesh m;
+  m.points.resize(nv);
+  for(auto v : vertices(tm))
   {
-    ++m.neighbour_offsets[e[0] + 1];
-    ++m.neighbour_offsets[e[1] + 1];
+    CGAL_precondition(std::size_t(get(vim, v)) < nv);
+    const auto& p = get(vpm, v);
+    m.points[std::size_t(get(vim, v))] =
+      Eigen::Vector3d(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
   }
-  for(std::size_t v = 0; v < nv; ++v) m.neighbour_offsets[v + 1] += m.neighbour_offsets[v];
-  m.neighbours.resize(m.neighbour_offsets[nv]);
+  if(order == Vertex_order::morton)
   {
-    std::vector<Index> fill(m.neighbour_offsets.begin(), m.neighbour_offsets.end() - 1);
-    for(const auto& e : m.edge_vertices)
+    m.input_vertex = morton_order(m.points);
+    std::vector<Eigen::Vector3d> sorted(nv);
+    for(std::size_t i = 0; i < nv; ++i) sorted[i] = m.points[std::size_t(m.input_vertex[i])];
+    m.points.swap(sorted);
+  }
+  else
+  {
+    m.input_vertex.resize(nv);
+    for(std::size_t i = 0; i < nv; ++i) m.input_vertex[i] = int(i);
+  }
+  m.vertex_of_input.resize(nv);
+  for(std::size_t i = 0; i < nv; ++i) m.vertex_of_input[std::size_t(m.input_vertex[i])] = int(i);
+
+  m.corner_vertex.resize(nf);
+  for(auto f : faces(tm))
+  {
+    const std::size_t fi = std::size_t(get(fim, f));
+    CGAL_precondition(fi < nf);
+    const halfedge_descriptor h[3] = {halfedge(f, tm), next(halfedge(f, tm), tm), next(next(halfedge(f, tm), tm), tm)};
+    if(next(h[2], tm) != h[0])
     {
-      m.neighbours[fill[e[0]]++] = e[1];
-      m.neighbours[fill[e[1]]++] = e[0];
+      std::size_t sides = 3;
+      for(halfedge_descriptor g = next(h[2], tm); g != h[0]; g = next(g, tm)) ++sides;
+      throw std::invalid_argument("the mesh has a face with " + std::to_string(sides) + " sides; it needs triangles");
     }
+    for(std::size_t k = 0; k < 3; ++k)
+      m.corner_vertex[fi][k] = m.vertex_of_input[std::size_t(get(vim, target(h[k], tm)))];
   }
-  m.triangle_offsets.assign(nv + 1, 0);
-  for(const auto& t : m.triangles)
-    for(Index v : t) ++m.triangle_offsets[v + 1];
-  for(std::size_t v = 0; v < nv; ++v) m.triangle_offsets[v + 1] += m.triangle_offsets[v];
-  m.vertex_triangles.resize(m.triangle_offsets[nv]);
-  {
-    std::vector<Index> fill(m.triangle_offsets.begin(), m.triangle_offsets.end() - 1);
-    for(Index t = 0; t < Index(m.triangles.size()); ++t)
-      for(Index v : m.triangles[t]) m.vertex_triangles[fill[v]++] = t;
-  }
+
+  // The side of a halfedge: its face and its position after halfedge(face); -1 on the border.
+  auto side_of = [&](halfedge_descriptor g) {
+    if(is_border(g, tm)) return -1;
+    const auto f = face(g, tm);
+    const halfedge_descriptor first = halfedge(f, tm);
+    return 3 * int(get(fim, f)) + (g == first ? 0 : g == next(first, tm) ? 1 : 2);
+  };
+  m.side_edge.resize(nf);
+  m.edge_sides.resize(ne);
+  m.edge_vertices.resize(ne);
+  double total_length = 0;
+  for_each_edge_with_id(tm, np, [&](auto e, std::size_t ei) {
+    CGAL_precondition(ei < ne);
+    const halfedge_descriptor h = halfedge(e, tm);
+    std::array<int, 2> s{side_of(h), side_of(opposite(h, tm))};
+    if(s[0] < 0) std::swap(s[0], s[1]);
+    m.edge_sides[ei] = s;
+    for(int side : s)
+      if(side >= 0) m.side_edge[std::size_t(side / 3)][std::size_t(side % 3)] = int(ei);
+    m.edge_vertices[ei] = s[0] >= 0 ? std::array<int, 2>{m.source_of(s[0]), m.target_of(s[0])}
+                                    : std::array<int, 2>{m.vertex_of_input[std::size_t(get(vim, source(h, tm)))],
+                                                         m.vertex_of_input[std::size_t(get(vim, target(h, tm)))]};
+    const std::array<int, 2>& ends = m.edge_vertices[ei];
+    total_length += (m.points[std::size_t(ends[1])] - m.points[std::size_t(ends[0])]).norm();
+  });
+  m.mean_edge_length = ne > 0 ? total_length / double(ne) : 0;
+  m.build_stars();
   return m;
 }
 
-/// Marks on the elements of one kind (vertices, triangles or edges) for one neighbourhood
-/// at a time: a stamp per element, so that clearing is O(1) and a lookup one load.
-class Element_marks
+/// The descriptors of the elements of an `Indexed_triangle_mesh` in the mesh it was built
+/// from, by their ids in the index.
+template <class TriangleMesh>
+struct Indexed_triangle_mesh_descriptors
 {
-public:
-  void resize(std::size_t n)
+  using Graph_traits = boost::graph_traits<TriangleMesh>;
+
+  std::vector<typename Graph_traits::vertex_descriptor> vertex_handles;
+  std::vector<typename Graph_traits::edge_descriptor> edge_handles;
+  std::vector<typename Graph_traits::face_descriptor> face_handles;
+  std::vector<typename Graph_traits::halfedge_descriptor> side_halfedges; ///< the halfedge of every side
+
+  /// The descriptors of `mesh`, which `make_indexed_triangle_mesh()` built from `tm` with the
+  /// index maps of `np`.
+  template <class NamedParameters = parameters::Default_named_parameters>
+  Indexed_triangle_mesh_descriptors(const TriangleMesh& tm, const Indexed_triangle_mesh& mesh,
+                                    const NamedParameters& np = parameters::default_values())
   {
-    if(stamps_.size() != n) stamps_.assign(n, 0);
-  }
-  /// Forgets every mark.
-  void clear()
-  {
-    if(++current_ == 0)
+    const auto vim = CGAL::get_initialized_vertex_index_map(tm, np);
+    const auto fim = CGAL::get_initialized_face_index_map(tm, np);
+    vertex_handles.resize(mesh.number_of_vertices());
+    for(auto v : vertices(tm)) vertex_handles[std::size_t(mesh.vertex_of_input[std::size_t(get(vim, v))])] = v;
+    edge_handles.resize(mesh.number_of_edges());
+    for_each_edge_with_id(tm, np, [&](auto e, std::size_t i) { edge_handles[i] = e; });
+    face_handles.resize(mesh.number_of_faces());
+    side_halfedges.resize(3 * mesh.number_of_faces());
+    for(auto f : faces(tm))
     {
-      std::fill(stamps_.begin(), stamps_.end(), 0);
-      current_ = 1;
+      const std::size_t fi = std::size_t(get(fim, f));
+      face_handles[fi] = f;
+      auto h = halfedge(f, tm);
+      for(std::size_t k = 0; k < 3; ++k, h = next(h, tm)) side_halfedges[3 * fi + k] = h;
     }
   }
-  /// Marks `i`; returns false when it was marked already.
-  bool insert(Index i)
-  {
-    if(stamps_[i] == current_) return false;
-    stamps_[i] = current_;
-    return true;
-  }
-
-private:
-  std::vector<std::uint32_t> stamps_;
-  std::uint32_t current_ = 0;
-};
-
-/// Gathers vertex neighbourhoods; one object per thread (it holds a mark per vertex).
-class Neighbourhood_gatherer
-{
-public:
-  explicit Neighbourhood_gatherer(const Indexed_triangle_mesh& mesh) : mesh_(mesh)
-  {
-    seen_.resize(mesh.number_of_vertices());
-  }
-
-  /// The vertices at most `rings` edges away from `v`, `v` first, ring by ring.
-  void k_ring(Index v, int rings, std::vector<Index>& out)
-  {
-    out.clear();
-    seen_.clear();
-    out.push_back(v);
-    seen_.insert(v);
-    std::size_t ring_begin = 0;
-    for(int r = 0; r < rings; ++r)
-    {
-      const std::size_t ring_end = out.size();
-      for(std::size_t i = ring_begin; i < ring_end; ++i)
-        for(Index k = mesh_.neighbour_offsets[out[i]]; k < mesh_.neighbour_offsets[out[i] + 1]; ++k)
-          if(seen_.insert(mesh_.neighbours[k])) out.push_back(mesh_.neighbours[k]);
-      ring_begin = ring_end;
-    }
-  }
-
-  /// Starts a ball around `centre`, grown from the seed vertices (which are in the ball
-  /// whatever their distance); `grow_to` then adds the vertices within a radius that are
-  /// connected to the seeds through vertices within that radius.
-  template <class SeedRange>
-  void start_ball(const Eigen::Vector3d& centre, const SeedRange& seeds, std::vector<Index>& out)
-  {
-    centre_ = centre;
-    out.clear();
-    seen_.clear();
-    pending_.clear();
-    for(Index s : seeds)
-      if(seen_.insert(s)) out.push_back(s);
-    expanded_ = 0;
-  }
-
-  /// Grows the ball of `start_ball` to `radius` (non-decreasing from call to call); the
-  /// new vertices are appended to `out`.
-  void grow_to(double radius, std::vector<Index>& out)
-  {
-    const double r2 = radius * radius;
-    // Vertices left outside at a smaller radius may now be inside.
-    std::size_t keep = 0;
-    for(Index p : pending_)
-    {
-      if((mesh_.points[p] - centre_).squaredNorm() <= r2) out.push_back(p);
-      else pending_[keep++] = p;
-    }
-    pending_.resize(keep);
-    for(; expanded_ < out.size(); ++expanded_)
-    {
-      const Index u = out[expanded_];
-      for(Index k = mesh_.neighbour_offsets[u]; k < mesh_.neighbour_offsets[u + 1]; ++k)
-      {
-        const Index w = mesh_.neighbours[k];
-        if(!seen_.insert(w)) continue;
-        if((mesh_.points[w] - centre_).squaredNorm() <= r2) out.push_back(w);
-        else pending_.push_back(w);
-      }
-    }
-  }
-
-  /// Whether the ball holds every vertex it can reach: growing it further adds nothing.
-  bool exhausted() const { return pending_.empty(); }
-
-  /// The connected part of the ball of `radius` around vertex `v`, `v` first.
-  void ball(Index v, double radius, std::vector<Index>& out)
-  {
-    const Index seed[1] = {v};
-    start_ball(mesh_.points[v], seed, out);
-    grow_to(radius, out);
-  }
-
-  /// The triangles that have a corner in `vertices_in`, each once.
-  void incident_triangles(const std::vector<Index>& vertices_in, std::vector<Index>& out)
-  {
-    out.clear();
-    elements_.resize(mesh_.triangles.size());
-    elements_.clear();
-    for(Index v : vertices_in)
-      for(Index k = mesh_.triangle_offsets[v]; k < mesh_.triangle_offsets[v + 1]; ++k)
-        if(elements_.insert(mesh_.vertex_triangles[k])) out.push_back(mesh_.vertex_triangles[k]);
-  }
-
-  /// The edges of the triangles `triangles_in`, each once.
-  void edges_of(const std::vector<Index>& triangles_in, std::vector<Index>& out)
-  {
-    out.clear();
-    edge_marks_.resize(mesh_.number_of_edges());
-    edge_marks_.clear();
-    for(Index t : triangles_in)
-      for(Index e : mesh_.triangle_edges[t])
-        if(e != no_index && edge_marks_.insert(e)) out.push_back(e);
-  }
-
-private:
-  const Indexed_triangle_mesh& mesh_;
-  Element_marks seen_;       // vertices of the current neighbourhood
-  Element_marks elements_;   // its triangles
-  Element_marks edge_marks_; // its edges
-  std::vector<Index> pending_;
-  std::size_t expanded_ = 0;
-  Eigen::Vector3d centre_ = Eigen::Vector3d::Zero();
 };
 
 } // namespace internal
