@@ -19,8 +19,8 @@
 #include <CGAL/Quasiisothermic_layout/boundary_angles.h>
 #include <CGAL/Quasiisothermic_layout/curvature_line_angles.h>
 #include <CGAL/Quasiisothermic_layout/cut_graph.h>
+#include <CGAL/Quasiisothermic_layout/internal/Indexed_triangle_mesh.h>
 #include <CGAL/Quasiisothermic_layout/internal/conformal_energy.h>
-#include <CGAL/Quasiisothermic_layout/internal/corner_table.h>
 #include <CGAL/Quasiisothermic_layout/internal/lobachevsky.h>
 #include <CGAL/Quasiisothermic_layout/modulus.h>
 #include <CGAL/Quasiisothermic_layout/principal_curvatures.h>
@@ -192,31 +192,41 @@ double fit_to_exact_coordinates(const Reference_mesh& ref, const Laid_out& r)
   return similarity_fit_error(z, w);
 }
 
-// The energy over the mesh's corner table.
+// The energy over the mesh's index.
 struct Energy_fixture
 {
   Mesh mesh;
-  std::unique_ptr<QL::internal::Corner_table<Mesh>> table;
+  std::unique_ptr<QL::internal::Indexed_triangle_mesh> table;
   std::unique_ptr<QL::internal::Conformal_energy> energy;
 
   explicit Energy_fixture(const Reference_mesh& ref)
   {
     Reference_surfaces::copy_to_polygon_mesh(ref, mesh);
-    table = std::make_unique<QL::internal::Corner_table<Mesh>>(mesh);
+    table = std::make_unique<QL::internal::Indexed_triangle_mesh>(QL::internal::make_indexed_triangle_mesh(mesh));
     std::vector<double> log_length(table->number_of_edges());
     for(std::size_t e = 0; e < log_length.size(); ++e)
       log_length[e] = std::log((ref.points[table->edge_vertices[e][0]] - ref.points[table->edge_vertices[e][1]]).norm());
     // Targets: the surface angle sums, which satisfy Gauss-Bonnet exactly.
     std::vector<double> target(table->number_of_vertices());
     for(auto v : mesh.vertices()) target[v] = QL::internal::surface_angle_sum(v, mesh, get(CGAL::vertex_point, mesh));
-    energy = std::make_unique<QL::internal::Conformal_energy>(table->corner_vertex, table->opposite_edge,
+    energy = std::make_unique<QL::internal::Conformal_energy>(table->corner_vertex, table->side_edge,
                                                               std::move(log_length), std::move(target));
   }
   std::size_t n() const { return table->number_of_vertices(); }
 };
 
+// The edges opposite the corners, as the solver's array interface takes them.
+std::vector<std::array<int, 3>> opposite_edges(const QL::internal::Indexed_triangle_mesh& t)
+{
+  std::vector<std::array<int, 3>> opposite(t.number_of_faces());
+  for(std::size_t f = 0; f < opposite.size(); ++f)
+    for(int k = 0; k < 3; ++k) opposite[f][std::size_t(k)] = t.edge_opposite(int(f), k);
+  return opposite;
+}
+
 // Hessian entry (i, j) from the cotangent weights: sum of w at i on the diagonal, -w_ij off it.
-double hessian_entry(const QL::internal::Corner_table<Mesh>& t, const QL::internal::Conformal_evaluation& e, int i, int j)
+double hessian_entry(const QL::internal::Indexed_triangle_mesh& t, const QL::internal::Conformal_evaluation& e, int i,
+                     int j)
 {
   double h = 0;
   for(std::size_t k = 0; k < t.number_of_edges(); ++k)
@@ -618,14 +628,15 @@ struct Plain_ldlt_traits
 struct Roof_problem
 {
   std::unique_ptr<Laid_out> laid;
-  std::unique_ptr<QL::internal::Corner_table<Mesh>> table;
+  std::unique_ptr<QL::internal::Indexed_triangle_mesh> table;
   std::vector<double> log_length, target;
 
   explicit Roof_problem(int vertices)
   {
     const Reference_mesh& ref = reference("roof", vertices);
     laid = prepare(ref);
-    table = std::make_unique<QL::internal::Corner_table<Mesh>>(laid->mesh);
+    table =
+      std::make_unique<QL::internal::Indexed_triangle_mesh>(QL::internal::make_indexed_triangle_mesh(laid->mesh));
     std::vector<double> theta(table->number_of_vertices(), 2 * pi);
     auto theta_map = boost::make_iterator_property_map(theta.begin(), get(CGAL::vertex_index, laid->mesh));
     QL::compute_boundary_angles(laid->mesh, laid->alpha, theta_map);
@@ -640,7 +651,7 @@ struct Roof_problem
   QL::Conformal_solve_report solve(Solver& solver, std::vector<double>& u) const
   {
     u.assign(target.size(), 0.0);
-    return solver.solve(table->corner_vertex, table->opposite_edge, log_length, target, u);
+    return solver.solve(table->corner_vertex, opposite_edges(*table), log_length, target, u);
   }
 };
 
@@ -696,7 +707,7 @@ TEST(ConformalSolver, ReusesTheFactorizationAcrossNewtonStepsWithAnyTraits)
     ASSERT_NEAR(u_reuse[i], u_plain_fresh[i], 1e-9) << i;
   }
   // The solution has the target angle sums.
-  QL::internal::Conformal_energy energy(roof.table->corner_vertex, roof.table->opposite_edge, roof.log_length, roof.target);
+  QL::internal::Conformal_energy energy(roof.table->corner_vertex, roof.table->side_edge, roof.log_length, roof.target);
   QL::internal::Conformal_evaluation at;
   energy.evaluate(u_reuse, at, false);
   for(double g : at.gradient) ASSERT_LE(std::abs(g), 1e-10);
@@ -719,7 +730,7 @@ TEST(ConformalSolver, SpreadsTheGaussBonnetResidualOfTheTargets)
   for(std::size_t i = 0; i < flat.points.size(); ++i) flat.points[i] = Vec3(ref.parameters[i].x(), ref.parameters[i].y(), 0);
   Mesh mesh;
   Reference_surfaces::copy_to_polygon_mesh(flat, mesh);
-  const QL::internal::Corner_table<Mesh> table(mesh);
+  const QL::internal::Indexed_triangle_mesh table = QL::internal::make_indexed_triangle_mesh(mesh);
   const std::size_t n = table.number_of_vertices();
   std::vector<double> log_length(table.number_of_edges()), target(n);
   for(std::size_t e = 0; e < log_length.size(); ++e)
@@ -731,10 +742,10 @@ TEST(ConformalSolver, SpreadsTheGaussBonnetResidualOfTheTargets)
     std::vector<double> raised = target, u(n, 0.0);
     raised[i] += raise;
     QL::Discrete_conformal_map_solver<Mesh> solver;
-    const QL::Conformal_solve_report r = solver.solve(table.corner_vertex, table.opposite_edge, log_length, raised, u);
+    const QL::Conformal_solve_report r = solver.solve(table.corner_vertex, opposite_edges(table), log_length, raised, u);
     EXPECT_NEAR(r.gauss_bonnet_residual, raise, 1e-12);
     EXPECT_LE(r.max_angle_error, 1e-10);
-    QL::internal::Conformal_energy energy(table.corner_vertex, table.opposite_edge, log_length, raised);
+    QL::internal::Conformal_energy energy(table.corner_vertex, table.side_edge, log_length, raised);
     QL::internal::Conformal_evaluation at;
     energy.evaluate(u, at, false);
     for(std::size_t j = 0; j < n; ++j) ASSERT_NEAR(at.gradient[j], raise / double(n), 1e-10) << "vertex " << j;
@@ -760,7 +771,7 @@ TEST(ConformalSolver, StopsAtTheRoundOffOfTheAngleSumsAndSaysSo)
   EXPECT_LT(r.iterations, 30u);
   // The bound is a bound: a perturbation of u by one rounding changes the angle sums by
   // less than it.
-  QL::internal::Conformal_energy energy(roof.table->corner_vertex, roof.table->opposite_edge, roof.log_length, roof.target);
+  QL::internal::Conformal_energy energy(roof.table->corner_vertex, roof.table->side_edge, roof.log_length, roof.target);
   QL::internal::Conformal_evaluation at, perturbed;
   energy.evaluate(u, at, false);
   std::vector<double> v = u;
@@ -1507,7 +1518,7 @@ TEST(IntrinsicDelaunay, PtolemyFlipOfACocircularQuadKeepsLengthsAndEnergy)
     v.push_back(quad.add_vertex(Kernel::Point_3(1.7 * std::cos(t), 1.7 * std::sin(t), 0)));
   quad.add_face(v[0], v[1], v[2]);
   quad.add_face(v[0], v[2], v[3]);
-  const QL::internal::Corner_table<Mesh> table(quad);
+  const QL::internal::Indexed_triangle_mesh table = QL::internal::make_indexed_triangle_mesh(quad);
   std::vector<double> log_length(table.number_of_edges());
   int diagonal = -1;
   for(std::size_t e = 0; e < log_length.size(); ++e)
@@ -1582,8 +1593,7 @@ TEST(Parameterization, FallsBackToIntrinsicDelaunayFlipsWhenTheFixedMeshHasNoFla
 
   // The fixed-connectivity solve alone cannot give a flat metric here.
   {
-    const QL::internal::Corner_table<Mesh> table(mesh);
-    std::vector<double> target(table.number_of_vertices(), 2 * pi), length(table.number_of_edges()), u(target.size(), 0);
+    std::vector<double> target(mesh.number_of_vertices(), 2 * pi), length(mesh.number_of_edges()), u(target.size(), 0);
     std::vector<double> theta(target.size());
     QL::compute_boundary_angles(mesh, alpha, CGAL::make_property_map(theta));
     for(auto v : mesh.vertices())

@@ -6,9 +6,9 @@
 
 #include <CGAL/Quasiisothermic_layout/Sparse_cholesky_solver_traits.h>
 #include <CGAL/Quasiisothermic_layout/internal/conformal_energy.h>
-#include <CGAL/Quasiisothermic_layout/internal/constants.h>
+#include <CGAL/Quasiisothermic_layout/internal/Indexed_triangle_mesh.h>
 #include <CGAL/Quasiisothermic_layout/internal/Stopwatch.h>
-#include <CGAL/Quasiisothermic_layout/internal/corner_table.h>
+#include <CGAL/Quasiisothermic_layout/internal/constants.h>
 
 #include <CGAL/Default.h>
 
@@ -23,6 +23,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace CGAL {
@@ -218,25 +219,37 @@ public:
   Conformal_solve_report solve(const TriangleMesh& tm, EdgeLengthMap lengths, VertexAngleMap target_angle_sums,
                                VertexLogScaleMap log_scale)
   {
-    const internal::Corner_table<TriangleMesh> mesh(tm);
-    std::vector<double> log_length(mesh.number_of_edges()), target(mesh.number_of_vertices()),
-      u(mesh.number_of_vertices());
-    for(std::size_t e = 0; e < log_length.size(); ++e)
+    // Of the index, the solve keeps the faces and the vertices: the rest is released before
+    // the factorizations.
+    std::vector<std::array<int, 3>> corner_vertex, side_edge;
+    std::vector<vertex_descriptor> vertex_handles;
+    std::vector<double> log_length, target, u;
     {
-      const double l = get(lengths, mesh.edge_handles[e]);
-      if(!(l > 0) || !std::isfinite(l))
-        throw Conformal_map_error("edge " + std::to_string(e) + " has length " + std::to_string(l) +
-                                  "; the conformal map needs positive lengths");
-      log_length[e] = std::log(l);
+      internal::Indexed_triangle_mesh mesh = internal::make_indexed_triangle_mesh(tm);
+      internal::Indexed_triangle_mesh_descriptors<TriangleMesh> handles(tm, mesh);
+      log_length.resize(mesh.number_of_edges());
+      for(std::size_t e = 0; e < log_length.size(); ++e)
+      {
+        const double l = get(lengths, handles.edge_handles[e]);
+        if(!(l > 0) || !std::isfinite(l))
+          throw Conformal_map_error("edge " + std::to_string(e) + " has length " + std::to_string(l) +
+                                    "; the conformal map needs positive lengths");
+        log_length[e] = std::log(l);
+      }
+      target.resize(mesh.number_of_vertices());
+      u.resize(mesh.number_of_vertices());
+      for(std::size_t i = 0; i < target.size(); ++i)
+      {
+        target[i] = get(target_angle_sums, handles.vertex_handles[i]);
+        u[i] = get(log_scale, handles.vertex_handles[i]);
+      }
+      corner_vertex = std::move(mesh.corner_vertex);
+      side_edge = std::move(mesh.side_edge);
+      vertex_handles = std::move(handles.vertex_handles);
     }
-    for(std::size_t i = 0; i < target.size(); ++i)
-    {
-      target[i] = get(target_angle_sums, mesh.vertex_handles[i]);
-      u[i] = get(log_scale, mesh.vertex_handles[i]);
-    }
-    const Conformal_solve_report report = solve(mesh.corner_vertex, mesh.opposite_edge, std::move(log_length),
-                                                std::move(target), u);
-    for(std::size_t i = 0; i < u.size(); ++i) put(log_scale, mesh.vertex_handles[i], u[i]);
+    const Conformal_solve_report report =
+      solve_on_sides(corner_vertex, side_edge, std::move(log_length), std::move(target), u);
+    for(std::size_t i = 0; i < u.size(); ++i) put(log_scale, vertex_handles[i], u[i]);
     return report;
   }
 
@@ -246,6 +259,23 @@ public:
   Conformal_solve_report solve(const std::vector<std::array<int, 3>>& corner_vertex,
                                const std::vector<std::array<int, 3>>& opposite_edge, std::vector<double> log_length,
                                std::vector<double> target, std::vector<double>& u)
+  {
+    std::vector<std::array<int, 3>> side_edge(opposite_edge.size());
+    for(std::size_t f = 0; f < side_edge.size(); ++f)
+      for(std::size_t k = 0; k < 3; ++k) side_edge[f][k] = opposite_edge[f][(k + 1) % 3];
+    return solve_on_sides(corner_vertex, side_edge, std::move(log_length), std::move(target), u);
+  }
+
+private:
+  using Matrix = typename Solver_traits::Matrix;
+  using Vector = typename Solver_traits::Vector;
+  using NT = typename Solver_traits::NT;
+
+  // The solve on the arrays of an `internal::Indexed_triangle_mesh`: `side_edge[f][k]` is
+  // the edge from corner k + 2 to corner k.
+  Conformal_solve_report solve_on_sides(const std::vector<std::array<int, 3>>& corner_vertex,
+                                        const std::vector<std::array<int, 3>>& side_edge, std::vector<double> log_length,
+                                        std::vector<double> target, std::vector<double>& u)
   {
     const internal::Stopwatch watch;
     const double pi = internal::pi;
@@ -272,9 +302,9 @@ public:
     system.edge_vertices.assign(log_length.size(), {-1, -1});
     for(std::size_t f = 0; f < faces; ++f)
       for(int k = 0; k < 3; ++k)
-        system.edge_vertices[opposite_edge[f][k]] = {corner_vertex[f][(k + 1) % 3], corner_vertex[f][(k + 2) % 3]};
+        system.edge_vertices[side_edge[f][k]] = {corner_vertex[f][(k + 2) % 3], corner_vertex[f][k]};
 
-    internal::Conformal_energy energy(corner_vertex, opposite_edge, std::move(log_length), std::move(target));
+    internal::Conformal_energy energy(corner_vertex, side_edge, std::move(log_length), std::move(target));
     energy.set_target_correction(report.gauss_bonnet_residual / double(n));
 
     internal::Conformal_evaluation current, trial;
@@ -390,11 +420,6 @@ public:
     report.seconds = watch.seconds();
     return report;
   }
-
-private:
-  using Matrix = typename Solver_traits::Matrix;
-  using Vector = typename Solver_traits::Vector;
-  using NT = typename Solver_traits::NT;
 
   // Iterations of refinement with the current factorization.
   static constexpr std::size_t max_refinements = 20;

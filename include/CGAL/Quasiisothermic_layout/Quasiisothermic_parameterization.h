@@ -8,11 +8,11 @@
 #include <CGAL/Quasiisothermic_layout/Discrete_conformal_map_solver.h>
 #include <CGAL/Quasiisothermic_layout/boundary_angles.h>
 #include <CGAL/Quasiisothermic_layout/cut_graph.h>
-#include <CGAL/Quasiisothermic_layout/internal/conformal_energy.h>
-#include <CGAL/Quasiisothermic_layout/internal/corner_table.h>
+#include <CGAL/Quasiisothermic_layout/internal/Indexed_triangle_mesh.h>
+#include <CGAL/Quasiisothermic_layout/internal/Stopwatch.h>
 #include <CGAL/Quasiisothermic_layout/internal/intrinsic_delaunay.h>
 #include <CGAL/Quasiisothermic_layout/internal/line_angles.h>
-#include <CGAL/Quasiisothermic_layout/internal/Stopwatch.h>
+#include <CGAL/Quasiisothermic_layout/internal/surface_topology.h>
 
 #include <CGAL/Named_function_parameters.h>
 #include <CGAL/boost/graph/named_params_helper.h>
@@ -24,7 +24,6 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
-#include <deque>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -194,11 +193,14 @@ public:
     const auto vpm = choose_parameter(get_parameter(np, internal_np::vertex_point), get_const_property_map(vertex_point, tm));
     const double pi = internal::pi;
 
-    internal::check_triangulated_disk(tm);
-    const internal::Corner_table<TriangleMesh> mesh(tm);
-    const std::size_t n = mesh.number_of_vertices(), ne = mesh.number_of_edges(), nf = mesh.number_of_faces();
+    // Edges numbered by the edge index map, as the conformal solver and the cut graph see them.
     const auto vim = CGAL::get_initialized_vertex_index_map(tm);
     const auto eim = CGAL::get_initialized_edge_index_map(tm);
+    const internal::Indexed_triangle_mesh mesh =
+      internal::make_indexed_triangle_mesh(tm, parameters::vertex_point_map(vpm).edge_index_map(eim));
+    internal::check_triangulated_disk(mesh);
+    const internal::Indexed_triangle_mesh_descriptors<TriangleMesh> handles(tm, mesh, parameters::edge_index_map(eim));
+    const std::size_t n = mesh.number_of_vertices(), ne = mesh.number_of_edges(), nf = mesh.number_of_faces();
 
     Parameterization_report report;
     report.cones = cones.size();
@@ -212,7 +214,7 @@ public:
         const std::size_t i = get(vim, c.vertex);
         if(i >= n) throw std::invalid_argument("a cone refers to a vertex that is not in the mesh");
         const std::string where = "cone at vertex " + std::to_string(i);
-        if(mesh.on_boundary[i]) throw std::invalid_argument(where + " is on the boundary; cones must be interior vertices");
+        if(mesh.on_border[i]) throw std::invalid_argument(where + " is on the boundary; cones must be interior vertices");
         if(!seen.insert(i).second) throw std::invalid_argument(where + " is given twice");
         if(c.curvature_over_pi == 0) throw std::invalid_argument(where + " has curvature 0, which is no cone");
         if(c.curvature_over_pi > 1)
@@ -228,22 +230,22 @@ public:
                                               parameters::vertex_point_map(vpm));
     report.gauss_bonnet = check_gauss_bonnet(report.boundary, cones);
     for(std::size_t i = 0; i < n; ++i)
-      if(mesh.on_boundary[i]) target[i] = theta[i];
+      if(mesh.on_border[i]) target[i] = theta[i];
 
     // Input lengths and area.
     std::vector<double> length(ne);
     for(std::size_t e = 0; e < ne; ++e)
     {
-      const auto& p = get(vpm, vertex_of(mesh, e, 0));
-      const auto& q = get(vpm, vertex_of(mesh, e, 1));
+      const auto& p = get(vpm, handles.vertex_handles[std::size_t(mesh.edge_vertices[e][0])]);
+      const auto& q = get(vpm, handles.vertex_handles[std::size_t(mesh.edge_vertices[e][1])]);
       length[e] = std::sqrt(CGAL::to_double(CGAL::squared_distance(p, q)));
       report.mean_edge_length += length[e] / double(ne);
     }
     for(std::size_t f = 0; f < nf; ++f)
     {
-      const auto& a = get(vpm, mesh.vertex_handles[mesh.corner_vertex[f][0]]);
-      const auto& b = get(vpm, mesh.vertex_handles[mesh.corner_vertex[f][1]]);
-      const auto& c = get(vpm, mesh.vertex_handles[mesh.corner_vertex[f][2]]);
+      const auto& a = get(vpm, handles.vertex_handles[std::size_t(mesh.corner_vertex[f][0])]);
+      const auto& b = get(vpm, handles.vertex_handles[std::size_t(mesh.corner_vertex[f][1])]);
+      const auto& c = get(vpm, handles.vertex_handles[std::size_t(mesh.corner_vertex[f][2])]);
       report.surface_area += std::sqrt(CGAL::to_double(CGAL::squared_area(a, b, c)));
     }
 
@@ -338,9 +340,9 @@ public:
     int start_edge = -1;
     for(std::size_t f = 0; f < nf && start_edge < 0; ++f)
       for(int k = 0; k < 3 && start_edge < 0; ++k)
-        if(mesh.across[f][k][0] < 0) start_edge = mesh.opposite_edge[f][(k + 1) % 3];
+        if(mesh.face_across(int(f), k) < 0) start_edge = mesh.side_edge[f][std::size_t(k)];
     std::vector<std::array<std::array<double, 2>, 3>> flat_corner, corner;
-    internal::lay_out_intrinsic(triangulation, u, start_edge, get(alpha, mesh.edge_handles[std::size_t(start_edge)]),
+    internal::lay_out_intrinsic(triangulation, u, start_edge, get(alpha, handles.edge_handles[std::size_t(start_edge)]),
                                 flat_corner);
     const double closure = internal::corners_by_wedge(input_triangulation, triangulation, flat_corner, corner);
 
@@ -372,27 +374,23 @@ public:
     for(std::size_t f = 0; f < nf; ++f)
       for(int k = 0; k < 3; ++k)
       {
-        if(mesh.across[f][k][0] >= 0) continue;
+        if(mesh.face_across(int(f), k) >= 0) continue;
         const auto& p = corner[f][(k + 2) % 3];
         const auto& q = corner[f][k];
         const double a = internal::line_angle(q[0] - p[0], q[1] - p[1]);
-        const double expected = get(alpha, edge(mesh.face_halfedges[f][k], tm));
+        const double expected = get(alpha, handles.edge_handles[std::size_t(mesh.side_edge[f][std::size_t(k)])]);
         report.max_boundary_alignment_error =
           std::max(report.max_boundary_alignment_error, internal::line_angle_distance(a, expected));
       }
     for(std::size_t f = 0; f < nf; ++f)
-      for(int k = 0; k < 3; ++k) put(uv, mesh.face_halfedges[f][k], Point_2(corner[f][k][0], corner[f][k][1]));
-    for(std::size_t i = 0; i < n; ++i) put(log_scale, mesh.vertex_handles[i], u[i] + shift);
-    for(std::size_t e = 0; e < ne; ++e) put(seam, mesh.edge_handles[e], cut[e] != 0);
+      for(int k = 0; k < 3; ++k)
+        put(uv, handles.side_halfedges[3 * f + std::size_t(k)], Point_2(corner[f][k][0], corner[f][k][1]));
+    for(std::size_t i = 0; i < n; ++i) put(log_scale, handles.vertex_handles[i], u[i] + shift);
+    for(std::size_t e = 0; e < ne; ++e) put(seam, handles.edge_handles[e], cut[e] != 0);
     return report;
   }
 
 private:
-  static auto vertex_of(const internal::Corner_table<TriangleMesh>& mesh, std::size_t e, int end)
-  {
-    return mesh.vertex_handles[mesh.edge_vertices[e][end]];
-  }
-
   static double signed_area(const std::array<std::array<double, 2>, 3>& c)
   {
     return 0.5 * ((c[1][0] - c[0][0]) * (c[2][1] - c[0][1]) - (c[1][1] - c[0][1]) * (c[2][0] - c[0][0]));

@@ -19,8 +19,8 @@
 #include <CGAL/Quasiisothermic_layout/Quasiisothermic_parameterization.h>
 #include <CGAL/Quasiisothermic_layout/boundary_angles.h>
 #include <CGAL/Quasiisothermic_layout/curvature_line_angles.h>
+#include <CGAL/Quasiisothermic_layout/internal/Indexed_triangle_mesh.h>
 #include <CGAL/Quasiisothermic_layout/internal/conformal_energy.h>
-#include <CGAL/Quasiisothermic_layout/internal/corner_table.h>
 #include <CGAL/Quasiisothermic_layout/modulus.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -88,11 +88,12 @@ inline double since(std::chrono::steady_clock::time_point start)
 template <class EigenCholesky>
 double one_factorization(const Case& c)
 {
-  const QL::internal::Corner_table<Mesh> table(c.mesh);
+  const QL::internal::Indexed_triangle_mesh table = QL::internal::make_indexed_triangle_mesh(c.mesh);
+  const QL::internal::Indexed_triangle_mesh_descriptors<Mesh> handles(c.mesh, table);
   const std::size_t n = table.number_of_vertices();
   std::vector<double> log_length(table.number_of_edges()), target(n, 0.0), u(n, 0.0);
-  for(std::size_t e = 0; e < log_length.size(); ++e) log_length[e] = std::log(c.length[table.edge_handles[e]]);
-  QL::internal::Conformal_energy energy(table.corner_vertex, table.opposite_edge, log_length, target);
+  for(std::size_t e = 0; e < log_length.size(); ++e) log_length[e] = std::log(c.length[handles.edge_handles[e]]);
+  QL::internal::Conformal_energy energy(table.corner_vertex, table.side_edge, log_length, target);
   QL::internal::Conformal_evaluation at;
   energy.evaluate(u, at, true);
   std::vector<Eigen::Triplet<double>> triplets;

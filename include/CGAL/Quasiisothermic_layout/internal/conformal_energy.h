@@ -104,8 +104,9 @@ void for_each_conformal_block(std::size_t blocks, const Function& f)
   for(std::size_t b = 0; b < blocks; ++b) f(b);
 }
 
-/// The energy over arrays: `corner_vertex[f][k]`, `opposite_edge[f][k]` and the log
-/// lengths of the edges.
+/// The energy over arrays: `corner_vertex[f][k]` and `side_edge[f][k]` as in an
+/// `Indexed_triangle_mesh` (side k runs from corner k + 2 to corner k), and the log lengths
+/// of the edges.
 ///
 /// An evaluation computes the angles and cotangents per corner in blocks of faces (in
 /// parallel with TBB), then gathers the angle sums per vertex and the weights per edge.
@@ -115,10 +116,9 @@ void for_each_conformal_block(std::size_t blocks, const Function& f)
 class Conformal_energy
 {
 public:
-  Conformal_energy(const std::vector<std::array<int, 3>>& corner_vertex,
-                   const std::vector<std::array<int, 3>>& opposite_edge, std::vector<double> log_length,
-                   std::vector<double> target_angle_sum)
-    : corner_vertex_(corner_vertex), opposite_edge_(opposite_edge), log_length_(std::move(log_length)),
+  Conformal_energy(const std::vector<std::array<int, 3>>& corner_vertex, const std::vector<std::array<int, 3>>& side_edge,
+                   std::vector<double> log_length, std::vector<double> target_angle_sum)
+    : corner_vertex_(corner_vertex), side_edge_(side_edge), log_length_(std::move(log_length)),
       target_(std::move(target_angle_sum))
   {
     // Corners around each vertex (compressed rows) and the (one or two) corners opposite
@@ -136,7 +136,7 @@ public:
       {
         const int c = int(3 * f) + k;
         vertex_corners_[std::size_t(fill[std::size_t(corner_vertex_[f][k])]++)] = c;
-        auto& ec = edge_corners_[std::size_t(opposite_edge_[f][k])];
+        auto& ec = edge_corners_[std::size_t(edge_opposite(f, k))];
         (ec[0] < 0 ? ec[0] : ec[1]) = c;
       }
   }
@@ -156,9 +156,8 @@ public:
                    std::array<double, 3>& angle, std::array<double, 3>& cot) const
   {
     const auto& cv = corner_vertex_[f];
-    const auto& oe = opposite_edge_[f];
     for(int k = 0; k < 3; ++k)
-      x[k] = log_length_[oe[k]] + 0.5 * (u[cv[(k + 1) % 3]] + u[cv[(k + 2) % 3]]);
+      x[k] = log_length_[edge_opposite(f, k)] + 0.5 * (u[cv[(k + 1) % 3]] + u[cv[(k + 2) % 3]]);
     const double m = std::max(x[0], std::max(x[1], x[2]));
     const std::array<double, 3> l{std::exp(x[0] - m), std::exp(x[1] - m), std::exp(x[2] - m)};
     triangle_angles_from_lengths(l, angle, cot);
@@ -269,7 +268,7 @@ public:
         double size = 1, sensitivity = 0;
         for(int k = 0; k < 3; ++k)
         {
-          size = std::max(size, std::abs(log_length_[opposite_edge_[f][k]]) + 2 * std::abs(u[corner_vertex_[f][k]]));
+          size = std::max(size, std::abs(log_length_[edge_opposite(f, k)]) + 2 * std::abs(u[corner_vertex_[f][k]]));
           sensitivity += std::abs(cot[k]);
         }
         face_bound[f] = eps * (8 * pi + 2 * size * sensitivity);
@@ -287,8 +286,11 @@ public:
 private:
   static constexpr std::size_t block_size = 4096;
 
+  // The edge opposite corner k of face f: its side k + 2.
+  std::size_t edge_opposite(std::size_t f, int k) const { return std::size_t(side_edge_[f][std::size_t((k + 2) % 3)]); }
+
   const std::vector<std::array<int, 3>>& corner_vertex_;
-  const std::vector<std::array<int, 3>>& opposite_edge_;
+  const std::vector<std::array<int, 3>>& side_edge_;
   std::vector<double> log_length_;
   std::vector<double> target_;
   double target_correction_ = 0;

@@ -10,18 +10,19 @@
 // discrete conformal class on a changing triangulation of the same vertices; the energy of
 // SSP 2008 written with the edge terms -pi x_k stays convex and continuous across the flips.
 //
-// The triangulation is stored like internal::Corner_table: corner k of face f is the target
-// of halfedge 3f+k, which runs from corner k+2 to corner k. Edges of the cut graph and of
-// the boundary are never flipped, so the cut mesh keeps its boundary, and every fan of
-// corners between such edges (a wedge) is the same set of directions in the input
-// triangulation and in the flipped one: a corner of the input takes the position of its
-// wedge in the layout of the flipped triangulation.
+// The triangulation is stored like an Indexed_triangle_mesh: corner k of face f is the
+// target of halfedge 3f+k (its side k), which runs from corner k+2 to corner k. Edges of the
+// cut graph and of the boundary are never flipped, so the cut mesh keeps its boundary, and
+// every fan of corners between such edges (a wedge) is the same set of directions in the
+// input triangulation and in the flipped one: a corner of the input takes the position of
+// its wedge in the layout of the flipped triangulation.
 
 #ifndef CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_INTRINSIC_DELAUNAY_H
 #define CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_INTRINSIC_DELAUNAY_H
 
-#include <CGAL/Quasiisothermic_layout/internal/constants.h>
+#include <CGAL/Quasiisothermic_layout/internal/Indexed_triangle_mesh.h>
 #include <CGAL/Quasiisothermic_layout/internal/conformal_energy.h>
+#include <CGAL/Quasiisothermic_layout/internal/constants.h>
 #include <CGAL/Quasiisothermic_layout/internal/lobachevsky.h>
 
 #include <algorithm>
@@ -56,24 +57,20 @@ struct Intrinsic_triangulation
   std::size_t number_of_faces() const { return corner_vertex.size(); }
   std::size_t number_of_edges() const { return log_length.size(); }
 
-  /// From a corner table (`opposite_edge[f][k]`: the edge opposite corner k, i.e. of
-  /// halfedge k+2), the input log lengths, and the edges that must stay.
-  template <class CornerTable>
-  Intrinsic_triangulation(const CornerTable& mesh, std::vector<double> input_log_length, const std::vector<char>& keep)
-    : log_length(std::move(input_log_length)), number_of_vertices(mesh.number_of_vertices())
+  /// The triangulation of `mesh`, with the input log lengths and the edges that must stay.
+  Intrinsic_triangulation(const Indexed_triangle_mesh& mesh, std::vector<double> input_log_length,
+                          const std::vector<char>& keep)
+    : corner_vertex(mesh.corner_vertex), halfedge_edge(mesh.side_edge), log_length(std::move(input_log_length)),
+      number_of_vertices(mesh.number_of_vertices())
   {
     const std::size_t nf = mesh.number_of_faces(), ne = mesh.number_of_edges();
-    corner_vertex = mesh.corner_vertex;
-    halfedge_edge.resize(nf);
     edge_halfedges.assign(ne, {-1, -1});
     edge_vertices.assign(ne, {-1, -1});
     for(std::size_t f = 0; f < nf; ++f)
       for(int k = 0; k < 3; ++k)
       {
-        const int e = mesh.opposite_edge[f][(k + 1) % 3];
-        halfedge_edge[f][k] = e;
         attach(int(3 * f) + k);
-        edge_vertices[e] = {corner_vertex[f][(k + 2) % 3], corner_vertex[f][k]};
+        edge_vertices[halfedge_edge[f][k]] = {corner_vertex[f][(k + 2) % 3], corner_vertex[f][k]};
       }
     fixed.assign(ne, 0);
     for(std::size_t e = 0; e < ne; ++e)

@@ -1,0 +1,75 @@
+// Copyright (c) 2026 The Quasiisothermic_layout authors.
+// SPDX-License-Identifier: GPL-3.0-or-later
+//
+// The topology of a triangulated surface (connected components, boundary loops, Euler
+// characteristic, genus) and the check that it is the one the layout handles.
+
+#ifndef CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_SURFACE_TOPOLOGY_H
+#define CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_SURFACE_TOPOLOGY_H
+
+#include <CGAL/Quasiisothermic_layout/internal/Indexed_triangle_mesh.h>
+#include <CGAL/Quasiisothermic_layout/internal/Union_find.h>
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace CGAL {
+namespace Quasiisothermic_layout {
+namespace internal {
+
+struct Surface_topology
+{
+  std::size_t components = 0;     ///< connected components of faces (across edges)
+  std::size_t boundary_loops = 0; ///< closed chains of border edges
+  long long euler_characteristic = 0;
+  /// of a connected orientable surface: (2 - loops - chi) / 2
+  long long genus = 0;
+};
+
+inline Surface_topology surface_topology(const Indexed_triangle_mesh& mesh)
+{
+  Surface_topology t;
+  const std::size_t nf = mesh.number_of_faces(), ne = mesh.number_of_edges();
+  Union_find faces(nf);
+  for(std::size_t e = 0; e < ne; ++e)
+    if(!mesh.is_border_edge(int(e))) faces.unite(mesh.edge_sides[e][0] / 3, mesh.edge_sides[e][1] / 3);
+  for(std::size_t f = 0; f < nf; ++f)
+    if(faces.find(int(f)) == int(f)) ++t.components;
+  // At the end of every fan, the incoming border edge continues with the fan's outgoing one.
+  Union_find border(ne);
+  for(std::size_t v = 0; v < mesh.number_of_vertices(); ++v)
+    for(int j = mesh.star_offsets[v], first = j; j < mesh.star_offsets[v + 1]; ++j)
+      if(mesh.star_corners[std::size_t(j)] < 0)
+      {
+        border.unite(mesh.star_edges[std::size_t(first)], mesh.star_edges[std::size_t(j)]);
+        first = j + 1;
+      }
+  for(std::size_t e = 0; e < ne; ++e)
+    if(mesh.is_border_edge(int(e)) && border.find(int(e)) == int(e)) ++t.boundary_loops;
+  t.euler_characteristic = (long long)mesh.number_of_vertices() - (long long)ne + (long long)nf;
+  t.genus = (2 - (long long)t.boundary_loops - t.euler_characteristic) / 2;
+  return t;
+}
+
+/// Throws std::invalid_argument unless `mesh` is a connected triangulated surface with one
+/// boundary loop and genus 0 (a topological disk); the message names what was found.
+inline void check_triangulated_disk(const Indexed_triangle_mesh& mesh)
+{
+  if(mesh.number_of_faces() == 0) throw std::invalid_argument("the mesh has no faces");
+  const Surface_topology t = surface_topology(mesh);
+  if(t.components != 1)
+    throw std::invalid_argument("the mesh has " + std::to_string(t.components) +
+                                " connected components; the layout needs one disk");
+  if(t.boundary_loops != 1 || t.genus != 0)
+    throw std::invalid_argument("the mesh is not a disk: " + std::to_string(t.boundary_loops) + " boundary loop" +
+                                (t.boundary_loops == 1 ? "" : "s") + ", genus " + std::to_string(t.genus) +
+                                "; the layout needs one boundary loop and genus 0");
+}
+
+} // namespace internal
+} // namespace Quasiisothermic_layout
+} // namespace CGAL
+
+#endif // CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_SURFACE_TOPOLOGY_H
