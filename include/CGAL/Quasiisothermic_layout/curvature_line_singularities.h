@@ -4,18 +4,16 @@
 #ifndef CGAL_QUASIISOTHERMIC_LAYOUT_CURVATURE_LINE_SINGULARITIES_H
 #define CGAL_QUASIISOTHERMIC_LAYOUT_CURVATURE_LINE_SINGULARITIES_H
 
-#include <CGAL/Quasiisothermic_layout/Cone.h>
-#include <CGAL/Quasiisothermic_layout/boundary_angles.h>
-#include <CGAL/Quasiisothermic_layout/internal/line_angles.h>
-#include <CGAL/Quasiisothermic_layout/internal/Union_find.h>
+#include <CGAL/Quasiisothermic_layout/internal/Indexed_triangle_mesh.h>
 #include <CGAL/Quasiisothermic_layout/internal/line_field_connection.h>
 
 #include <CGAL/Named_function_parameters.h>
 #include <CGAL/boost/graph/named_params_helper.h>
 
-#include <Eigen/Dense>
+#include <Eigen/Core>
 
 #include <boost/graph/graph_traits.hpp>
+#include <boost/property_map/property_map.hpp>
 
 #ifdef CGAL_LINKED_WITH_TBB
 #include <tbb/parallel_for.h>
@@ -26,10 +24,8 @@
 #include <cmath>
 #include <complex>
 #include <cstddef>
-#include <limits>
 #include <stdexcept>
 #include <string>
-#include <utility>
 #include <vector>
 
 namespace CGAL {
@@ -103,68 +99,48 @@ struct Curvature_line_field_singularities
   double smoothing_residual = 0;        ///< the relative residual it reached
 };
 
-/// \ingroup PkgQuasiisothermicLayoutRef
-///
-/// Where the umbilic of a cone was located: the zero of the linear least-squares fit of the
-/// traceless curvature tensor around the cone's vertex (step 3 of
-/// `detect_curvature_line_cones()`), a point in the vertex's tangent plane, in the
-/// coordinates of the vertex point map. `place_cones_at_umbilics()` moves the cone there.
-template <class VertexDescriptor>
-struct Located_umbilic
-{
-  VertexDescriptor cone_vertex; ///< the vertex that carries the cone
-  std::array<double, 3> point;  ///< the located umbilic
-};
-
-/// \ingroup PkgQuasiisothermicLayoutRef
-///
-/// The cones for a curvature-aligned layout, and how they were found.
-template <class VertexDescriptor>
-struct Curvature_line_cones
-{
-  std::vector<Cone<VertexDescriptor>> cones; ///< sorted by vertex index
-  /// The umbilics located for the cones of lone singularities, in the order of `cones`.
-  std::vector<Located_umbilic<VertexDescriptor>> umbilics;
-  Curvature_line_field_singularities<VertexDescriptor> field; ///< before cancellation
-  int required_curvature_over_pi = 0;   ///< the total asked for by the caller
-  int cancelled = 0;        ///< singularities removed in clusters of zero net index
-  int moved_inwards = 0;    ///< boundary singularities placed at an interior vertex
-  int relocated = 0;        ///< cones moved to the vertex nearest the located umbilic
-  /// \f$-\pi\f$ cones moved off a vertex of fewer than `Curvature_line_singularity_parameters::min_negative_cone_valence` triangles
-  int moved_to_higher_valence = 0;
-  /// Cones removed to reconcile the total with the required one (see detect_curvature_line_cones()).
-  int removed = 0;
-  int added = 0; ///< cones added for the same reason
-};
-
 namespace internal {
+
+/// The estimated curvature at the vertices, as the line field needs it: the direction of
+/// maximal curvature and half the difference of the principal curvatures, per vertex of an
+/// indexed triangle mesh.
+struct Vertex_curvature_samples
+{
+  std::vector<Eigen::Vector3d> direction;
+  std::vector<double> half_difference;
+
+  template <class VertexDescriptor, class VertexCurvatureMap, class VertexDirectionMap>
+  Vertex_curvature_samples(const std::vector<VertexDescriptor>& vertex_handles, VertexCurvatureMap kmax,
+                           VertexCurvatureMap kmin, VertexDirectionMap dmax)
+    : direction(vertex_handles.size()), half_difference(vertex_handles.size())
+  {
+    for(std::size_t v = 0; v < vertex_handles.size(); ++v)
+    {
+      const auto& d = get(dmax, vertex_handles[v]);
+      direction[v] = Eigen::Vector3d(CGAL::to_double(d.x()), CGAL::to_double(d.y()), CGAL::to_double(d.z()));
+      half_difference[v] =
+        0.5 * std::abs(CGAL::to_double(get(kmax, vertex_handles[v])) - CGAL::to_double(get(kmin, vertex_handles[v])));
+    }
+  }
+};
 
 /// The traceless part of the shape operator per face, as a complex number in the face's
 /// frame: argument twice the angle of dmax, modulus (kmax - kmin)/2, averaged over the
 /// three corners.
-template <class TriangleMesh, class VertexCurvatureMap, class VertexDirectionMap>
-std::vector<std::complex<double>> face_traceless_curvature(const Face_connection<TriangleMesh>& c,
-                                                           VertexCurvatureMap kmax, VertexCurvatureMap kmin,
-                                                           VertexDirectionMap dmax)
+inline std::vector<std::complex<double>> face_traceless_curvature(const Face_connection& c,
+                                                                  const Vertex_curvature_samples& samples)
 {
-  std::vector<Eigen::Vector3d> direction(c.vertex_handles.size());
-  std::vector<double> half_difference(c.vertex_handles.size());
-  for(std::size_t v = 0; v < c.vertex_handles.size(); ++v)
-  {
-    const auto& d = get(dmax, c.vertex_handles[v]);
-    direction[v] = Eigen::Vector3d(CGAL::to_double(d.x()), CGAL::to_double(d.y()), CGAL::to_double(d.z()));
-    half_difference[v] = 0.5 * std::abs(CGAL::to_double(get(kmax, c.vertex_handles[v])) - CGAL::to_double(get(kmin, c.vertex_handles[v])));
-  }
-  std::vector<std::complex<double>> q(c.face_handles.size());
-  for(std::size_t f = 0; f < c.face_handles.size(); ++f)
+  std::vector<std::complex<double>> q(c.mesh.number_of_faces());
+  for(std::size_t f = 0; f < q.size(); ++f)
   {
     std::complex<double> sum = 0;
-    for(int v : c.face_vertex[f])
+    for(int v : c.mesh.corner_vertex[f])
     {
       const Eigen::Vector3d& n = c.face_normal[f];
-      const Eigen::Vector3d d = direction[v] - direction[v].dot(n) * n;
+      const Eigen::Vector3d& direction = samples.direction[std::size_t(v)];
+      const Eigen::Vector3d d = direction - direction.dot(n) * n;
       if(!(d.squaredNorm() > 0)) continue;
-      sum += std::polar(half_difference[v], 2 * c.frame_angle(int(f), d));
+      sum += std::polar(samples.half_difference[std::size_t(v)], 2 * c.frame_angle(int(f), d));
     }
     q[f] = sum / 3.0;
   }
@@ -204,43 +180,38 @@ std::array<double, 2> chunked_sums(std::size_t n, const Body& body)
 /// conjugate gradients with the diagonal as preconditioner. The rows are kept as fixed-size
 /// arrays rather than a sparse matrix: no assembly, and a product that reads each face once.
 /// Stops when \f$\|b - Az\| \le\f$ `tolerance` \f$\|b\|\f$.
-template <class TriangleMesh>
-std::vector<std::complex<double>> smooth_line_field(const Face_connection<TriangleMesh>& c,
-                                                    const std::vector<std::complex<double>>& q, double length,
-                                                    double tolerance, std::size_t max_iterations,
-                                                    std::size_t& iterations, double& residual)
+inline std::vector<std::complex<double>> smooth_line_field(const Face_connection& c,
+                                                           const std::vector<std::complex<double>>& q, double length,
+                                                           double tolerance, std::size_t max_iterations,
+                                                           std::size_t& iterations, double& residual)
 {
   using Complex = std::complex<double>;
   iterations = 0;
   residual = 0;
   if(!(length > 0)) return q;
-  const std::size_t nf = c.face_handles.size();
+  const Indexed_triangle_mesh& mesh = c.mesh;
+  const std::size_t nf = mesh.number_of_faces();
   const double fidelity = 1.0 / (length * length);
-  // Row f: diagonal[f] z_f + sum_k coefficient[3f + k] z_neighbour[3f + k].
+  // Row f: diagonal[f] z_f + sum_k coefficient[3f + k] z_neighbour[3f + k], the neighbour
+  // across side k.
   std::vector<double> diagonal(nf, 0.0);
   std::vector<int> neighbour(3 * nf, -1);
   std::vector<Complex> coefficient(3 * nf, Complex(0, 0));
-  std::vector<unsigned char> slots(nf, 0);
   for(std::size_t f = 0; f < nf; ++f) diagonal[f] = fidelity * c.face_area[f];
-  for(std::size_t e = 0; e < c.edge_handles.size(); ++e)
+  for(std::size_t e = 0; e < mesh.number_of_edges(); ++e)
   {
-    const int f = c.edge_face[e][0], g = c.edge_face[e][1];
-    if(f < 0 || g < 0 || !(c.edge_dual_length[e] > 0)) continue;
-    if(slots[std::size_t(f)] == 3 || slots[std::size_t(g)] == 3)
-      throw std::invalid_argument("smooth_line_field: a face with more than three neighbours");
+    if(mesh.is_border_edge(int(e)) || !(c.edge_dual_length[e] > 0)) continue;
+    const int in_f = mesh.edge_sides[e][0], in_g = mesh.edge_sides[e][1], f = in_f / 3, g = in_g / 3;
     const double w = c.edge_length[e] / c.edge_dual_length[e];
     diagonal[std::size_t(f)] += w;
     diagonal[std::size_t(g)] += w;
     // w |z_g - r z_f|^2 with r = exp(2 i transport): entry (g, f) = -w r, (f, g) = -w conj(r).
     const Complex r = std::polar(1.0, 2 * c.edge_transport[e]);
-    const std::size_t in_g = 3 * std::size_t(g) + slots[std::size_t(g)]++;
-    const std::size_t in_f = 3 * std::size_t(f) + slots[std::size_t(f)]++;
-    neighbour[in_g] = f;
-    coefficient[in_g] = -w * r;
-    neighbour[in_f] = g;
-    coefficient[in_f] = -w * std::conj(r);
+    neighbour[std::size_t(in_g)] = f;
+    coefficient[std::size_t(in_g)] = -w * r;
+    neighbour[std::size_t(in_f)] = g;
+    coefficient[std::size_t(in_f)] = -w * std::conj(r);
   }
-  slots = std::vector<unsigned char>();
   auto row_product = [&](const std::vector<Complex>& x, std::size_t f) {
     Complex sum = diagonal[f] * x[f];
     for(std::size_t k = 3 * f; k < 3 * f + 3; ++k)
@@ -295,8 +266,16 @@ std::vector<std::complex<double>> smooth_line_field(const Face_connection<Triang
   return z;
 }
 
-/// Everything the detection computes, on the array view of the mesh.
-template <class TriangleMesh>
+/// The values of an edge property map, by the edge ids of an indexed triangle mesh.
+template <class EdgeDescriptor, class EdgeValueMap>
+std::vector<double> edge_values(const std::vector<EdgeDescriptor>& edge_handles, EdgeValueMap values)
+{
+  std::vector<double> out(edge_handles.size());
+  for(std::size_t e = 0; e < out.size(); ++e) out[e] = CGAL::to_double(get(values, edge_handles[e]));
+  return out;
+}
+
+/// The singularities of the smoothed field and the anisotropy around them.
 struct Singularity_analysis
 {
   std::vector<int> twice_index;          // per vertex
@@ -307,24 +286,22 @@ struct Singularity_analysis
   double residual = 0;
 };
 
-template <class TriangleMesh, class VertexCurvatureMap, class VertexDirectionMap, class EdgeAngleMap>
-Singularity_analysis<TriangleMesh> analyse_singularities(const Face_connection<TriangleMesh>& c,
-                                                         VertexCurvatureMap kmax, VertexCurvatureMap kmin,
-                                                         VertexDirectionMap dmax, EdgeAngleMap alpha,
-                                                         const Curvature_line_singularity_parameters& settings)
+/// Smooths the field of `samples` as `settings` say and takes its indices, the line angles
+/// `edge_alpha` closing the loops at the border.
+inline Singularity_analysis analyse_singularities(const Face_connection& c, const Vertex_curvature_samples& samples,
+                                                  const std::vector<double>& edge_alpha,
+                                                  const Curvature_line_singularity_parameters& settings)
 {
-  Singularity_analysis<TriangleMesh> a;
-  const std::vector<std::complex<double>> q = face_traceless_curvature(c, kmax, kmin, dmax);
+  const Indexed_triangle_mesh& mesh = c.mesh;
+  Singularity_analysis a;
   const std::vector<std::complex<double>> z =
-    smooth_line_field(c, q, settings.smoothing_length * c.mean_edge_length, settings.solver_tolerance,
-                      settings.max_solver_iterations, a.iterations, a.residual);
+    smooth_line_field(c, face_traceless_curvature(c, samples), settings.smoothing_length * mesh.mean_edge_length,
+                      settings.solver_tolerance, settings.max_solver_iterations, a.iterations, a.residual);
   std::vector<double> psi(z.size());
   for(std::size_t f = 0; f < z.size(); ++f) psi[f] = std::arg(z[f]);
-  std::vector<double> edge_alpha(c.edge_handles.size(), 0.0);
-  for(std::size_t e = 0; e < c.edge_handles.size(); ++e) edge_alpha[e] = CGAL::to_double(get(alpha, c.edge_handles[e]));
   a.twice_index = vertex_twice_indices(c, psi, edge_alpha, &a.index_rounding);
 
-  a.vertex_anisotropy.assign(c.vertex_handles.size(), 0.0);
+  a.vertex_anisotropy.assign(mesh.number_of_vertices(), 0.0);
   double total_area = 0;
   for(std::size_t f = 0; f < z.size(); ++f)
   {
@@ -332,155 +309,40 @@ Singularity_analysis<TriangleMesh> analyse_singularities(const Face_connection<T
     total_area += c.face_area[f];
   }
   a.mean_anisotropy = total_area > 0 ? a.mean_anisotropy / total_area : 0;
-  for(std::size_t v = 0; v < c.vertex_handles.size(); ++v)
+  for(std::size_t v = 0; v < mesh.number_of_vertices(); ++v)
   {
-    const int begin = c.star_offset[v], end = c.star_offset[v + 1];
     double sum = 0;
-    for(int k = begin; k < end; ++k) sum += std::abs(z[c.star_face[k]]);
-    a.vertex_anisotropy[v] = end > begin ? sum / (end - begin) : 0;
+    int faces = 0;
+    for(int j = mesh.star_offsets[v]; j < mesh.star_offsets[v + 1]; ++j)
+      if(mesh.star_corners[std::size_t(j)] >= 0)
+      {
+        sum += std::abs(z[std::size_t(mesh.star_corners[std::size_t(j)] / 3)]);
+        ++faces;
+      }
+    a.vertex_anisotropy[v] = faces > 0 ? sum / faces : 0;
   }
   return a;
 }
 
-template <class TriangleMesh>
-Curvature_line_field_singularities<typename boost::graph_traits<TriangleMesh>::vertex_descriptor>
-to_singularities(const Face_connection<TriangleMesh>& c, const Singularity_analysis<TriangleMesh>& a)
+template <class VertexDescriptor>
+Curvature_line_field_singularities<VertexDescriptor> to_singularities(const Indexed_triangle_mesh& mesh,
+                                                                      const std::vector<VertexDescriptor>& vertex_handles,
+                                                                      const Singularity_analysis& a)
 {
-  Curvature_line_field_singularities<typename boost::graph_traits<TriangleMesh>::vertex_descriptor> s;
-  for(std::size_t v = 0; v < c.vertex_handles.size(); ++v)
+  Curvature_line_field_singularities<VertexDescriptor> s;
+  for(std::size_t v = 0; v < mesh.number_of_vertices(); ++v)
   {
     const int t = a.twice_index[v];
     s.total_twice_index += t;
-    if(!c.on_boundary[v]) s.interior_twice_index += t;
+    if(!mesh.on_border[v]) s.interior_twice_index += t;
     if(t == 0) continue;
     const double relative = a.mean_anisotropy > 0 ? a.vertex_anisotropy[v] / a.mean_anisotropy : 0;
-    s.singularities.push_back({c.vertex_handles[v], t, bool(c.on_boundary[v]), relative});
+    s.singularities.push_back({vertex_handles[v], t, bool(mesh.on_border[v]), relative});
   }
   s.index_rounding = a.index_rounding;
   s.smoothing_iterations = a.iterations;
   s.smoothing_residual = a.residual;
   return s;
-}
-
-struct Umbilic_location
-{
-  int vertex;              // the interior vertex nearest to the umbilic
-  bool located = false;    // whether the fit had a zero of the index asked for
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();
-};
-
-/// The zero of the least-squares fit of the traceless curvature tensors of the vertices
-/// within `radius` of v, in the tangent plane of v (linear, refined on a quadratic fit), and
-/// the interior vertex not `taken` nearest to it; v itself, not located, when the linear fit
-/// has no zero of index `sign` within the radius.
-template <class TriangleMesh, class VertexCurvatureMap, class VertexDirectionMap>
-Umbilic_location locate_umbilic(const Face_connection<TriangleMesh>& c, Edge_path_distances<TriangleMesh>& paths, int v,
-                                int sign, double radius, VertexCurvatureMap kmax, VertexCurvatureMap kmin,
-                                VertexDirectionMap dmax, const std::vector<char>& taken)
-{
-  Umbilic_location result{v};
-  Eigen::Vector3d n = Eigen::Vector3d::Zero();
-  for(int k = c.star_offset[v]; k < c.star_offset[v + 1]; ++k)
-    n += c.face_area[c.star_face[k]] * c.face_normal[c.star_face[k]];
-  if(!(n.squaredNorm() > 0)) return result;
-  n.normalize();
-  const Eigen::Vector3d b1 = n.unitOrthogonal(), b2 = n.cross(b1);
-  const std::vector<int> near = paths.run({v}, radius);
-  // Samples q_w at tangent coordinates (x_w, y_w).
-  std::vector<Eigen::Vector2d> at;
-  std::vector<std::complex<double>> q;
-  for(int w : near)
-  {
-    const Eigen::Vector3d p = c.point[w] - c.point[v];
-    const auto& d = get(dmax, c.vertex_handles[w]);
-    const Eigen::Vector3d direction(CGAL::to_double(d.x()), CGAL::to_double(d.y()), CGAL::to_double(d.z()));
-    const double half_difference =
-      0.5 * std::abs(CGAL::to_double(get(kmax, c.vertex_handles[w])) - CGAL::to_double(get(kmin, c.vertex_handles[w])));
-    at.push_back(Eigen::Vector2d(p.dot(b1), p.dot(b2)));
-    q.push_back(std::polar(half_difference, 2 * std::atan2(direction.dot(b2), direction.dot(b1))));
-  }
-  // Least-squares fits of the real and imaginary parts over polynomials of the given degree
-  // (monomials 1, x, y, x^2, xy, y^2), lengths scaled by the radius for conditioning.
-  auto fit = [&](int degree, Eigen::VectorXd& cr, Eigen::VectorXd& ci) {
-    const int terms = degree == 1 ? 3 : 6;
-    if(int(at.size()) < 2 * terms) return false;
-    Eigen::MatrixXd A(at.size(), terms);
-    Eigen::VectorXd re(at.size()), im(at.size());
-    for(std::size_t k = 0; k < at.size(); ++k)
-    {
-      const double x = at[k].x() / radius, y = at[k].y() / radius;
-      A(Eigen::Index(k), 0) = 1;
-      A(Eigen::Index(k), 1) = x;
-      A(Eigen::Index(k), 2) = y;
-      if(degree == 2)
-      {
-        A(Eigen::Index(k), 3) = x * x;
-        A(Eigen::Index(k), 4) = x * y;
-        A(Eigen::Index(k), 5) = y * y;
-      }
-      re[Eigen::Index(k)] = q[k].real();
-      im[Eigen::Index(k)] = q[k].imag();
-    }
-    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
-    if(qr.rank() < terms) return false;
-    cr = qr.solve(re);
-    ci = qr.solve(im);
-    return true;
-  };
-  // The fitted field and its Jacobian at (x, y), in scaled coordinates.
-  auto evaluate = [](const Eigen::VectorXd& cr, const Eigen::VectorXd& ci, const Eigen::Vector2d& z,
-                     Eigen::Vector2d& value, Eigen::Matrix2d& J) {
-    const double x = z.x(), y = z.y();
-    value = Eigen::Vector2d(cr[0] + cr[1] * x + cr[2] * y, ci[0] + ci[1] * x + ci[2] * y);
-    J << cr[1], cr[2], ci[1], ci[2];
-    if(cr.size() == 6)
-    {
-      value += Eigen::Vector2d(cr[3] * x * x + cr[4] * x * y + cr[5] * y * y, ci[3] * x * x + ci[4] * x * y + ci[5] * y * y);
-      J += (Eigen::Matrix2d() << 2 * cr[3] * x + cr[4] * y, cr[4] * x + 2 * cr[5] * y, 2 * ci[3] * x + ci[4] * y,
-            ci[4] * x + 2 * ci[5] * y)
-             .finished();
-    }
-  };
-  // The zero of the linear fit, then refined by Newton's method on the quadratic fit, whose
-  // zero is accurate to higher order; the linear one is kept should Newton not settle.
-  Eigen::VectorXd cr, ci;
-  if(!fit(1, cr, ci)) return result;
-  Eigen::Vector2d value, zero = Eigen::Vector2d::Zero();
-  Eigen::Matrix2d J;
-  evaluate(cr, ci, zero, value, J);
-  if(!(J.determinant() * sign > 0)) return result; // no zero of that index
-  zero = -J.inverse() * value;
-  Eigen::VectorXd quadratic_re, quadratic_im;
-  if(zero.norm() <= 1 && fit(2, quadratic_re, quadratic_im))
-  {
-    Eigen::Vector2d z = zero;
-    bool settled = false;
-    for(int step = 0; step < 20 && !settled; ++step)
-    {
-      evaluate(quadratic_re, quadratic_im, z, value, J);
-      if(!(J.determinant() * sign > 0)) break;
-      const Eigen::Vector2d dz = -J.inverse() * value;
-      z += dz;
-      settled = dz.norm() < 1e-12;
-    }
-    if(settled && z.norm() <= 1) zero = z;
-  }
-  zero *= radius;
-  if(!(zero.norm() <= radius)) return result;
-  result.located = true;
-  result.point = c.point[v] + zero.x() * b1 + zero.y() * b2;
-  double best_distance = (c.point[v] - result.point).norm();
-  for(int w : near)
-  {
-    if(c.on_boundary[w] || taken[w]) continue;
-    const double d = (c.point[w] - result.point).norm();
-    if(d < best_distance)
-    {
-      best_distance = d;
-      result.vertex = w;
-    }
-  }
-  return result;
 }
 
 } // namespace internal
@@ -519,35 +381,33 @@ smooth_curvature_line_field(const TriangleMesh& tm, VertexCurvatureMap kmax, Ver
                             double smoothing_length = Curvature_line_singularity_parameters().smoothing_length,
                             const NamedParameters& np = parameters::default_values())
 {
-  using parameters::choose_parameter;
-  using parameters::get_parameter;
   using Vector = typename boost::property_traits<VertexOutputDirectionMap>::value_type;
-  const auto vpm = choose_parameter(get_parameter(np, internal_np::vertex_point), get_const_property_map(vertex_point, tm));
-  const internal::Face_connection<TriangleMesh> c(tm, vpm);
+  const internal::Indexed_triangle_mesh mesh = internal::make_indexed_triangle_mesh(tm, np);
+  const internal::Indexed_triangle_mesh_descriptors<TriangleMesh> handles(tm, mesh, np);
+  const internal::Face_connection c(mesh);
   const Curvature_line_singularity_parameters defaults;
   Curvature_line_smoothing_report report;
   const std::vector<std::complex<double>> z = internal::smooth_line_field(
-    c, internal::face_traceless_curvature(c, kmax, kmin, dmax), smoothing_length * c.mean_edge_length,
-    defaults.solver_tolerance, defaults.max_solver_iterations, report.iterations, report.residual);
-  for(std::size_t v = 0; v < c.vertex_handles.size(); ++v)
+    c, internal::face_traceless_curvature(c, internal::Vertex_curvature_samples(handles.vertex_handles, kmax, kmin, dmax)),
+    smoothing_length * mesh.mean_edge_length, defaults.solver_tolerance, defaults.max_solver_iterations,
+    report.iterations, report.residual);
+  for(std::size_t v = 0; v < mesh.number_of_vertices(); ++v)
   {
-    Eigen::Vector3d n = Eigen::Vector3d::Zero();
-    for(int k = c.star_offset[v]; k < c.star_offset[v + 1]; ++k)
-      n += c.face_area[c.star_face[k]] * c.face_normal[c.star_face[k]];
+    const Eigen::Vector3d n = mesh.vertex_normal(int(v));
     if(!(n.squaredNorm() > 0)) continue;
-    n.normalize();
     const Eigen::Vector3d b1 = n.unitOrthogonal(), b2 = n.cross(b1);
     std::complex<double> sum = 0;
-    for(int k = c.star_offset[v]; k < c.star_offset[v + 1]; ++k)
+    for(int j = mesh.star_offsets[v]; j < mesh.star_offsets[v + 1]; ++j)
     {
-      const int f = c.star_face[k];
+      if(mesh.star_corners[std::size_t(j)] < 0) continue;
+      const std::size_t f = std::size_t(mesh.star_corners[std::size_t(j)] / 3);
       const double a = 0.5 * std::arg(z[f]);
       const Eigen::Vector3d d = std::cos(a) * c.face_e1[f] + std::sin(a) * c.face_e2[f];
       sum += c.face_area[f] * std::abs(z[f]) * std::polar(1.0, 2 * std::atan2(d.dot(b2), d.dot(b1)));
     }
     const double a = 0.5 * std::arg(sum);
     const Eigen::Vector3d d = std::cos(a) * b1 + std::sin(a) * b2;
-    put(smoothed_dmax, c.vertex_handles[v], Vector(d.x(), d.y(), d.z()));
+    put(smoothed_dmax, handles.vertex_handles[v], Vector(d.x(), d.y(), d.z()));
   }
   return report;
 }
@@ -588,244 +448,13 @@ compute_curvature_line_singularities(const TriangleMesh& tm, VertexCurvatureMap 
                                      const Curvature_line_singularity_parameters& settings = {},
                                      const NamedParameters& np = parameters::default_values())
 {
-  using parameters::choose_parameter;
-  using parameters::get_parameter;
-  const auto vpm = choose_parameter(get_parameter(np, internal_np::vertex_point), get_const_property_map(vertex_point, tm));
-  const internal::Face_connection<TriangleMesh> c(tm, vpm);
-  return internal::to_singularities(c, internal::analyse_singularities(c, kmax, kmin, dmax, alpha, settings));
-}
-
-/// \ingroup PkgQuasiisothermicLayoutRef
-///
-/// Chooses the cones of a curvature-aligned layout: one cone of curvature \f$\pm\pi\f$ at an
-/// interior vertex per singularity of index \f$\pm1/2\f$ of the maximal curvature line
-/// field, with a total of `required_curvature_over_pi` (the Gauss-Bonnet requirement of the
-/// boundary angles, `Boundary_angles_summary::required_cone_curvature_over_pi`).
-///
-/// The steps:
-/// 1. The singularities of `compute_curvature_line_singularities()`.
-/// 2. Clusters: singularities closer than `settings.cancellation_radius` to each other
-///    (along edges, transitively) form a cluster, which keeps only its net index: a
-///    spurious \f$+/-\f$ pair from noise cancels. A cluster of net index \f$n\f$ gets \f$|n|\f$ cones
-///    at its interior vertices of that sign where the smoothed field is weakest (nearest the
-///    umbilic); a cluster at the boundary has them at the interior neighbours of its members.
-/// 3. Localisation: the cone of a cluster of net index \f$\pm1\f$ moves to the interior vertex
-///    nearest the zero of a least-squares fit of the input traceless curvature tensor around
-///    it (`settings.localisation_radius`; the zero is kept in `Curvature_line_cones::umbilics`):
-///    the smoothing that makes the detection robust also shifts the zeros a little, and a
-///    cone off its umbilic costs modulus far away. A \f$-\pi\f$ cone on a vertex of fewer than
-///    `settings.min_negative_cone_valence` triangles moves to the nearest one with enough.
-/// 4. Reconciliation. The cones now add up to the boundary's requirement computed from
-///    `alpha` with the rule of `compute_boundary_angles()`. Should the caller's total differ
-///    (other boundary angles), the least significant cones go first, those nearest the
-///    boundary, where a small change of the field pushes a singularity out; only when no
-///    cone of the sign to remove is left is a cone added, at the interior vertex next to the
-///    boundary vertex whose interior angle was the most ambiguous choice.
-///
-/// \returns the cones (sorted by vertex index), and the counts of what each step did.
-template <class TriangleMesh, class VertexCurvatureMap, class VertexDirectionMap, class EdgeAngleMap,
-          class NamedParameters = parameters::Default_named_parameters>
-Curvature_line_cones<typename boost::graph_traits<TriangleMesh>::vertex_descriptor>
-detect_curvature_line_cones(const TriangleMesh& tm, VertexCurvatureMap kmax, VertexCurvatureMap kmin,
-                            VertexDirectionMap dmax, EdgeAngleMap alpha, int required_curvature_over_pi,
-                            const Curvature_line_singularity_parameters& settings = {},
-                            const NamedParameters& np = parameters::default_values())
-{
-  using parameters::choose_parameter;
-  using parameters::get_parameter;
-  using vertex_descriptor = typename boost::graph_traits<TriangleMesh>::vertex_descriptor;
-  const auto vpm = choose_parameter(get_parameter(np, internal_np::vertex_point), get_const_property_map(vertex_point, tm));
-  const internal::Face_connection<TriangleMesh> c(tm, vpm);
-  const auto a = internal::analyse_singularities(c, kmax, kmin, dmax, alpha, settings);
-
-  Curvature_line_cones<vertex_descriptor> result;
-  result.field = internal::to_singularities(c, a);
-  result.required_curvature_over_pi = required_curvature_over_pi;
-  const std::size_t nv = c.vertex_handles.size();
-
-  // Clusters by union-find over singularities within the radius.
-  std::vector<int> singular;
-  for(std::size_t v = 0; v < nv; ++v)
-    if(a.twice_index[v] != 0) singular.push_back(int(v));
-  std::vector<int> position(nv, -1);
-  for(std::size_t k = 0; k < singular.size(); ++k) position[singular[k]] = int(k);
-  internal::Union_find clustering(singular.size());
-  internal::Edge_path_distances<TriangleMesh> paths(c);
-  const double radius = settings.cancellation_radius * c.mean_edge_length;
-  if(radius > 0)
-    for(std::size_t k = 0; k < singular.size(); ++k)
-      for(int w : paths.run({singular[k]}, radius))
-        if(position[w] >= 0) clustering.unite(position[w], int(k));
-  std::vector<std::vector<int>> clusters(singular.size());
-  for(std::size_t k = 0; k < singular.size(); ++k) clusters[std::size_t(clustering.find(int(k)))].push_back(singular[k]);
-
-  std::vector<char> is_cone(nv, 0);
-  std::vector<int> cone_sign(nv, 0);
-  std::vector<int> lone_cones; // the cones of clusters of net index +-1
-  auto weaker = [&](int u, int w) {
-    return a.vertex_anisotropy[u] != a.vertex_anisotropy[w] ? a.vertex_anisotropy[u] < a.vertex_anisotropy[w] : u < w;
-  };
-  for(const std::vector<int>& members : clusters)
-  {
-    if(members.empty()) continue;
-    int net = 0;
-    for(int v : members) net += a.twice_index[v];
-    const int sign = net > 0 ? 1 : -1;
-    int needed = std::abs(net);
-    std::size_t singular_members = 0;
-    for(int v : members) singular_members += std::size_t(std::abs(a.twice_index[v]));
-    result.cancelled += int(singular_members) - needed;
-    if(needed == 0) continue;
-    // Candidates: interior members of the net sign, then other interior members, then the
-    // interior neighbours of all members; weakest field first in each group.
-    std::vector<int> first_choice, second_choice, third_choice;
-    for(int v : members)
-    {
-      if(c.on_boundary[v]) continue;
-      (a.twice_index[v] * sign > 0 ? first_choice : second_choice).push_back(v);
-    }
-    for(int v : members)
-      for(int k = c.star_offset[v]; k < c.star_offset[v + 1]; ++k)
-        for(int w : c.face_vertex[c.star_face[k]])
-          if(!c.on_boundary[w] && position[w] < 0) third_choice.push_back(w);
-    for(auto* group : {&first_choice, &second_choice, &third_choice})
-    {
-      std::sort(group->begin(), group->end(), weaker);
-      group->erase(std::unique(group->begin(), group->end()), group->end());
-    }
-    bool moved = false;
-    for(auto* group : {&first_choice, &second_choice, &third_choice})
-    {
-      for(int v : *group)
-      {
-        if(needed == 0) break;
-        if(is_cone[v]) continue;
-        is_cone[v] = 1;
-        cone_sign[v] = sign;
-        --needed;
-        if(group == &third_choice) moved = true;
-        if(std::abs(net) == 1) lone_cones.push_back(v);
-      }
-    }
-    if(needed > 0)
-    {
-      // Crowded (a very noisy field): the nearest free interior vertices.
-      for(int v : paths.run(members)) // nearest first
-      {
-        if(needed == 0) break;
-        if(c.on_boundary[v] || is_cone[v]) continue;
-        is_cone[v] = 1;
-        cone_sign[v] = sign;
-        --needed;
-        moved = true;
-      }
-    }
-    if(needed > 0)
-      throw std::invalid_argument("no interior vertex is left for a cone near vertex " + std::to_string(members.front()));
-    bool all_on_boundary = true;
-    for(int v : members) all_on_boundary = all_on_boundary && c.on_boundary[v];
-    if(moved || all_on_boundary) result.moved_inwards += std::abs(net);
-  }
-
-  // Each lone cone to the vertex nearest its umbilic.
-  const double localisation = settings.localisation_radius * c.mean_edge_length;
-  std::vector<char> has_umbilic(nv, 0);
-  std::vector<Eigen::Vector3d> umbilic(nv, Eigen::Vector3d::Zero());
-  if(localisation > 0)
-    for(int v : lone_cones)
-    {
-      const internal::Umbilic_location l =
-        internal::locate_umbilic(c, paths, v, cone_sign[v], localisation, kmax, kmin, dmax, is_cone);
-      const int w = l.vertex;
-      has_umbilic[w] = l.located;
-      umbilic[w] = l.point;
-      if(w == v) continue;
-      std::swap(is_cone[v], is_cone[w]);
-      std::swap(cone_sign[v], cone_sign[w]);
-      ++result.relocated;
-    }
-
-  // -pi cones off vertices with too few triangles for the angle 3 pi.
-  auto valence = [&](int v) { return std::size_t(c.star_offset[v + 1] - c.star_offset[v]); };
-  for(std::size_t v = 0; v < nv; ++v)
-  {
-    if(cone_sign[v] >= 0 || valence(int(v)) >= settings.min_negative_cone_valence) continue;
-    for(int w : paths.run({int(v)}, 4 * c.mean_edge_length)) // nearest first
-      if(!c.on_boundary[w] && !is_cone[w] && valence(w) >= settings.min_negative_cone_valence)
-      {
-        std::swap(is_cone[v], is_cone[w]);
-        std::swap(cone_sign[v], cone_sign[w]);
-        std::swap(has_umbilic[v], has_umbilic[w]);
-        std::swap(umbilic[v], umbilic[w]);
-        ++result.moved_to_higher_valence;
-        break;
-      }
-  }
-
-  // Reconciliation with the caller's total.
-  int total = 0;
-  for(std::size_t v = 0; v < nv; ++v) total += cone_sign[v];
-  int difference = required_curvature_over_pi - total;
-  if(difference != 0)
-  {
-    std::vector<int> boundary;
-    for(std::size_t v = 0; v < nv; ++v)
-      if(c.on_boundary[v]) boundary.push_back(int(v));
-    if(boundary.empty()) throw std::invalid_argument("the mesh has no boundary");
-    paths.run(boundary);
-    std::vector<double> to_boundary(nv);
-    for(std::size_t v = 0; v < nv; ++v) to_boundary[v] = paths.distance(int(v));
-    // Interior vertices next to the boundary vertices, most ambiguous interior angle first.
-    std::vector<std::pair<double, int>> ambiguity;
-    for(int v : boundary)
-    {
-      const int e_in = c.boundary_edges[v][0], e_out = c.boundary_edges[v][1];
-      const double theta = boundary_interior_angle(CGAL::to_double(get(alpha, c.edge_handles[e_in])),
-                                                   CGAL::to_double(get(alpha, c.edge_handles[e_out])), c.angle_sum[v]);
-      ambiguity.push_back({-std::abs(theta - c.angle_sum[v]), v});
-    }
-    std::sort(ambiguity.begin(), ambiguity.end());
-    while(difference != 0)
-    {
-      const int sign_to_remove = difference < 0 ? 1 : -1;
-      int best = -1;
-      for(std::size_t v = 0; v < nv; ++v)
-        if(cone_sign[v] == sign_to_remove && (best < 0 || to_boundary[v] < to_boundary[best])) best = int(v);
-      if(best >= 0)
-      {
-        cone_sign[best] = 0;
-        is_cone[best] = 0;
-        ++result.removed;
-      }
-      else
-      {
-        int chosen = -1;
-        for(const auto& [key, b] : ambiguity)
-        {
-          for(int k = c.star_offset[b]; k < c.star_offset[b + 1] && chosen < 0; ++k)
-            for(int w : c.face_vertex[c.star_face[k]])
-              if(!c.on_boundary[w] && !is_cone[w])
-              {
-                chosen = w;
-                break;
-              }
-          if(chosen >= 0) break;
-        }
-        if(chosen < 0) throw std::invalid_argument("no interior vertex is left for a cone the boundary requires");
-        cone_sign[chosen] = -sign_to_remove;
-        is_cone[chosen] = 1;
-        ++result.added;
-      }
-      difference += sign_to_remove;
-    }
-  }
-  for(std::size_t v = 0; v < nv; ++v)
-    if(cone_sign[v] != 0)
-    {
-      result.cones.push_back({c.vertex_handles[v], cone_sign[v]});
-      if(has_umbilic[v]) result.umbilics.push_back({c.vertex_handles[v], {umbilic[v].x(), umbilic[v].y(), umbilic[v].z()}});
-    }
-  return result;
+  const internal::Indexed_triangle_mesh mesh = internal::make_indexed_triangle_mesh(tm, np);
+  const internal::Indexed_triangle_mesh_descriptors<TriangleMesh> handles(tm, mesh, np);
+  const internal::Singularity_analysis a =
+    internal::analyse_singularities(internal::Face_connection(mesh),
+                                    internal::Vertex_curvature_samples(handles.vertex_handles, kmax, kmin, dmax),
+                                    internal::edge_values(handles.edge_handles, alpha), settings);
+  return internal::to_singularities(mesh, handles.vertex_handles, a);
 }
 
 } // namespace Quasiisothermic_layout

@@ -5,7 +5,7 @@
 #define CGAL_QUASIISOTHERMIC_LAYOUT_PLACE_CONES_AT_UMBILICS_H
 
 #include <CGAL/Quasiisothermic_layout/Cone.h>
-#include <CGAL/Quasiisothermic_layout/curvature_line_singularities.h>
+#include <CGAL/Quasiisothermic_layout/detect_curvature_line_cones.h>
 
 #include <CGAL/boost/graph/Euler_operations.h>
 #include <CGAL/boost/graph/helpers.h>
