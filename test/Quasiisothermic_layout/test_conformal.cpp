@@ -1558,40 +1558,45 @@ TEST(IntrinsicDelaunay, PtolemyFlipOfACocircularQuadKeepsLengthsAndEnergy)
   }
 }
 
-TEST(Parameterization, FallsBackToIntrinsicDelaunayFlipsWhenTheFixedMeshHasNoFlatMetric)
+namespace {
+
+// A cone of angle 3 pi at a vertex of valence 3 needs three angles of pi there: on the
+// input connectivity the conformal metric degenerates, and a layout of its lengths does
+// not close up around the neighbouring vertices (the "texture coordinates differ between
+// faces that no cut edge separates" of the seamless correction). A +pi cone balances it.
+struct Valence_3_cone
 {
-  // A cone of angle 3 pi at a vertex of valence 3 needs three angles of pi there: on the
-  // input connectivity the conformal metric degenerates, and a layout of its lengths does
-  // not close up around the neighbouring vertices (the "texture coordinates differ between
-  // faces that no cut edge separates" of the seamless correction). A +pi cone balances it.
-  vertex_descriptor star;
+  vertex_descriptor star, lemon;
   Mesh mesh = flat_grid_with_a_valence_3_vertex(16, star);
-  ASSERT_EQ(mesh.degree(star), 3u);
-  vertex_descriptor lemon;
-  double best = std::numeric_limits<double>::infinity();
-  for(auto v : mesh.vertices())
+  std::vector<Cone> cones;
+  Mesh::Property_map<Mesh::Edge_index, double> alpha;
+
+  Valence_3_cone()
   {
-    const double d = CGAL::squared_distance(mesh.point(v), Kernel::Point_3(0.7, 0.65, 0));
-    if(d < best && mesh.degree(v) == 6)
+    double best = std::numeric_limits<double>::infinity();
+    for(auto v : mesh.vertices())
     {
-      best = d;
-      lemon = v;
+      const double d = CGAL::squared_distance(mesh.point(v), Kernel::Point_3(0.7, 0.65, 0));
+      if(d < best && mesh.degree(v) == 6)
+      {
+        best = d;
+        lemon = v;
+      }
+    }
+    cones = {{star, -1}, {lemon, 1}};
+    // Plane, max-curvature direction y: alpha is the angle of the edge from the y axis.
+    alpha = mesh.add_property_map<Mesh::Edge_index, double>("e:alpha").first;
+    for(auto e : mesh.edges())
+    {
+      const auto d = mesh.point(mesh.vertex(e, 1)) - mesh.point(mesh.vertex(e, 0));
+      alpha[e] = QL::internal::line_angle(d.x(), d.y());
     }
   }
-  const std::vector<Cone> cones{{star, -1}, {lemon, 1}};
 
-  // Plane, max-curvature direction y: alpha is the angle of the edge from the y axis.
-  auto alpha = mesh.add_property_map<Mesh::Edge_index, double>("e:alpha").first;
-  for(auto e : mesh.edges())
-  {
-    const auto d = mesh.point(mesh.vertex(e, 1)) - mesh.point(mesh.vertex(e, 0));
-    alpha[e] = QL::internal::line_angle(d.x(), d.y());
-  }
-  auto uv = mesh.add_property_map<Mesh::Halfedge_index, Kernel::Point_2>("h:uv").first;
-  auto log_scale = mesh.add_property_map<vertex_descriptor, double>("v:log_scale").first;
-  auto seam = mesh.add_property_map<Mesh::Edge_index, bool>("e:seam").first;
-
-  // The fixed-connectivity solve alone cannot give a flat metric here.
+  // The conformal solve on the input connectivity with the parameterization's targets and
+  // lengths; false when it throws.
+  template <class Solver>
+  bool solve_without_flips(Solver& solver, QL::Conformal_solve_report& report) const
   {
     std::vector<double> target(mesh.number_of_vertices(), 2 * pi), length(mesh.number_of_edges()), u(target.size(), 0);
     std::vector<double> theta(target.size());
@@ -1602,19 +1607,41 @@ TEST(Parameterization, FallsBackToIntrinsicDelaunayFlipsWhenTheFixedMeshHasNoFla
     target[lemon] = pi;
     for(auto e : mesh.edges())
       length[e] = std::sqrt(CGAL::squared_distance(mesh.point(mesh.vertex(e, 0)), mesh.point(mesh.vertex(e, 1))));
-    QL::Discrete_conformal_map_solver<Mesh> solver;
-    bool degenerate = true;
     try
     {
-      degenerate = solver.solve(mesh, CGAL::make_property_map(length), CGAL::make_property_map(target),
-                                CGAL::make_property_map(u)).degenerate_triangles > 0;
+      report = solver.solve(mesh, CGAL::make_property_map(length), CGAL::make_property_map(target),
+                            CGAL::make_property_map(u));
+      return true;
     }
-    catch(const QL::Conformal_map_error&) {}
-    EXPECT_TRUE(degenerate);
+    catch(const QL::Conformal_map_error&)
+    {
+      return false;
+    }
+  }
+};
+
+} // namespace
+
+TEST(Parameterization, FallsBackToIntrinsicDelaunayFlipsWhenTheFixedMeshHasNoFlatMetric)
+{
+  Valence_3_cone c;
+  Mesh& mesh = c.mesh;
+  const vertex_descriptor star = c.star, lemon = c.lemon;
+  const std::vector<Cone>& cones = c.cones;
+  ASSERT_EQ(mesh.degree(star), 3u);
+  auto uv = mesh.add_property_map<Mesh::Halfedge_index, Kernel::Point_2>("h:uv").first;
+  auto log_scale = mesh.add_property_map<vertex_descriptor, double>("v:log_scale").first;
+  auto seam = mesh.add_property_map<Mesh::Edge_index, bool>("e:seam").first;
+
+  // The fixed-connectivity solve alone cannot give a flat metric here.
+  {
+    QL::Discrete_conformal_map_solver<Mesh> solver;
+    QL::Conformal_solve_report alone;
+    EXPECT_TRUE(!c.solve_without_flips(solver, alone) || alone.degenerate_triangles > 0);
   }
 
   QL::Quasiisothermic_parameterization<Mesh> parameterization;
-  const QL::Parameterization_report r = parameterization.parameterize(mesh, alpha, cones, uv, log_scale, seam);
+  const QL::Parameterization_report r = parameterization.parameterize(mesh, c.alpha, cones, uv, log_scale, seam);
   std::printf("valence-3 cone of angle 3 pi: %zu degenerate triangles without flips, %zu Ptolemy flips, %zu Newton steps, "
               "angle error %.2g, closure %.2g, %zu flipped input triangles\n",
               r.conformal.degenerate_triangles_without_flips, r.conformal.intrinsic_flips, r.conformal.iterations,
@@ -1644,6 +1671,136 @@ TEST(Parameterization, FallsBackToIntrinsicDelaunayFlipsWhenTheFixedMeshHasNoFla
   const QL::Seamless_layout_report s = QL::make_seamless(mesh, uv, seam, cones);
   EXPECT_LT(s.max_seam_defect, 1e-8);
   EXPECT_LT(s.max_cone_offset, 1e-8);
+}
+
+namespace {
+
+// Eigen's simplicial LDL^T (the package's traits) with a count of the factorizations it was
+// asked for, shared by the copies.
+struct Counting_ldlt_traits
+{
+  using NT = QL::Simplicial_ldlt_solver_traits::NT;
+  using Matrix = QL::Simplicial_ldlt_solver_traits::Matrix;
+  using Vector = QL::Simplicial_ldlt_solver_traits::Vector;
+
+  QL::Simplicial_ldlt_solver_traits ldlt;
+  std::shared_ptr<std::size_t> factorizations = std::make_shared<std::size_t>(0);
+
+  bool factor(const Matrix& A, NT& D)
+  {
+    ++*factorizations;
+    return ldlt.factor(A, D);
+  }
+  bool linear_solver(const Vector& B, Vector& X) { return ldlt.linear_solver(B, X); }
+  bool linear_solver(const Matrix& A, const Vector& B, Vector& X, NT& D) { return factor(A, D) && linear_solver(B, X); }
+};
+
+// The same, with one count for all instances.
+struct Globally_counting_ldlt_traits : Counting_ldlt_traits
+{
+  Globally_counting_ldlt_traits() { factorizations = all(); }
+  static const std::shared_ptr<std::size_t>& all()
+  {
+    static const std::shared_ptr<std::size_t> count = std::make_shared<std::size_t>(0);
+    return count;
+  }
+};
+
+// A user's model of ConformalSolver with the optional `Solver_traits` type but without
+// access to a traits object (its own solve uses the default linear algebra): the intrinsic
+// solve of the parameterization makes one of that type.
+struct Solver_with_traits_type
+{
+  using Solver_traits = Globally_counting_ldlt_traits;
+  QL::Discrete_conformal_map_solver<Mesh> solver;
+
+  template <class EdgeLengthMap, class VertexAngleMap, class VertexLogScaleMap>
+  QL::Conformal_solve_report solve(const Mesh& tm, EdgeLengthMap lengths, VertexAngleMap targets, VertexLogScaleMap u)
+  {
+    return solver.solve(tm, lengths, targets, u);
+  }
+  std::string name() const { return solver.name(); }
+};
+
+// The layout of the valence-3 cone by a parameterization with `Solver`, per halfedge.
+template <class Solver>
+std::vector<Kernel::Point_2> valence_3_layout(Valence_3_cone& c, QL::Quasiisothermic_parameterization<Mesh, Solver>& p,
+                                              QL::Parameterization_report& report)
+{
+  auto uv = c.mesh.add_property_map<Mesh::Halfedge_index, Kernel::Point_2>("h:uv").first;
+  auto log_scale = c.mesh.add_property_map<vertex_descriptor, double>("v:log_scale").first;
+  auto seam = c.mesh.add_property_map<Mesh::Edge_index, bool>("e:seam").first;
+  report = p.parameterize(c.mesh, c.alpha, c.cones, uv, log_scale, seam);
+  std::vector<Kernel::Point_2> layout;
+  for(auto h : c.mesh.halfedges())
+    if(!c.mesh.is_border(h)) layout.push_back(uv[h]);
+  c.mesh.remove_property_map(uv);
+  c.mesh.remove_property_map(log_scale);
+  c.mesh.remove_property_map(seam);
+  return layout;
+}
+
+double largest_distance(const std::vector<Kernel::Point_2>& a, const std::vector<Kernel::Point_2>& b)
+{
+  double d = 0;
+  for(std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::sqrt(CGAL::squared_distance(a[i], b[i])));
+  return d;
+}
+
+} // namespace
+
+TEST(Parameterization, IntrinsicFlipsFactorizeWithTheLinearAlgebraOfTheConformalSolver)
+{
+  Valence_3_cone c;
+  QL::Parameterization_report reference_report;
+  QL::Quasiisothermic_parameterization<Mesh> by_default;
+  const std::vector<Kernel::Point_2> reference = valence_3_layout(c, by_default, reference_report);
+  ASSERT_GT(reference_report.conformal.intrinsic_flips, 0u);
+
+  // The factorizations beyond those of the solve on the input connectivity (which the
+  // parameterization does first, with the same targets) are the intrinsic solve's: they go
+  // through the solver's traits, and the report counts them.
+  {
+    using Solver = QL::Discrete_conformal_map_solver<Mesh, Counting_ldlt_traits>;
+    Solver alone;
+    QL::Conformal_solve_report alone_report;
+    const bool solved = c.solve_without_flips(alone, alone_report);
+    const std::size_t without_flips = *alone.solver_traits().factorizations;
+    QL::Quasiisothermic_parameterization<Mesh, Solver> counted;
+    QL::Parameterization_report r;
+    const std::vector<Kernel::Point_2> layout = valence_3_layout(c, counted, r);
+    const std::size_t with_flips = *counted.conformal_solver().solver_traits().factorizations;
+    std::printf("counting traits: %zu factorizations on the input connectivity, %zu in all\n", without_flips, with_flips);
+    EXPECT_GT(without_flips, 0u);
+    EXPECT_GT(with_flips, without_flips);
+    EXPECT_EQ(r.conformal.factorizations, (solved ? alone_report.factorizations : 0) + (with_flips - without_flips));
+    EXPECT_GT(r.conformal.intrinsic_flips, 0u);
+    EXPECT_LT(largest_distance(layout, reference), 1e-8);
+  }
+  {
+    using Solver = QL::Discrete_conformal_map_solver<Mesh, QL::Simplicial_ldlt_solver_traits>;
+    Solver alone;
+    QL::Conformal_solve_report alone_report;
+    c.solve_without_flips(alone, alone_report);
+    const std::size_t without_flips = alone.solver_traits().numeric_factorizations();
+    QL::Quasiisothermic_parameterization<Mesh, Solver> ldlt;
+    QL::Parameterization_report r;
+    const std::vector<Kernel::Point_2> layout = valence_3_layout(c, ldlt, r);
+    EXPECT_GT(ldlt.conformal_solver().solver_traits().numeric_factorizations(), without_flips);
+    // The flips change the sparsity pattern: the traits analyse it again.
+    EXPECT_GT(ldlt.conformal_solver().solver_traits().symbolic_analyses(), alone.solver_traits().symbolic_analyses());
+    EXPECT_LT(largest_distance(layout, reference), 1e-8);
+  }
+  // A model with only the `Solver_traits` type: the intrinsic solve makes one.
+  {
+    const std::size_t before = *Globally_counting_ldlt_traits::all();
+    QL::Quasiisothermic_parameterization<Mesh, Solver_with_traits_type> own;
+    QL::Parameterization_report r;
+    const std::vector<Kernel::Point_2> layout = valence_3_layout(c, own, r);
+    EXPECT_GT(*Globally_counting_ldlt_traits::all(), before);
+    EXPECT_GT(r.conformal.intrinsic_flips, 0u);
+    EXPECT_LT(largest_distance(layout, reference), 1e-8);
+  }
 }
 
 TEST(InputMesh, PolygonFilledAsAHoleLeavesNoGarbage)

@@ -66,4 +66,22 @@ public:
   std::string name() const;
 
   /// @}
+
+  /// \name Optional
+  /// When the solve on the input connectivity fails, `Quasiisothermic_parameterization`
+  /// repeats it on an intrinsic Delaunay triangulation with its own Newton solver. That
+  /// solver factorizes with the linear algebra of the model: the object `solver_traits()`
+  /// returns when the model has it, else a default-constructed `Solver_traits` when the model
+  /// has that type, else `CGAL::Quasiisothermic_layout::Default_sparse_cholesky_solver_traits`.
+  /// @{
+
+  /// The linear algebra: a model of `SparseLinearAlgebraWithFactorTraits_d` for symmetric
+  /// positive definite matrices whose sparsity pattern may change between factorizations.
+  typedef unspecified_type Solver_traits;
+
+  /// The linear algebra object, which the intrinsic Delaunay solve then uses (and whose
+  /// counters, if it has any, it advances).
+  Solver_traits& solver_traits();
+
+  /// @}
 };

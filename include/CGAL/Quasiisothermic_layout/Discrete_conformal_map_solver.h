@@ -185,7 +185,8 @@ public:
   double angle_tolerance() const { return tolerance_; }
   /// The largest number of Newton steps.
   std::size_t max_iterations() const { return max_iterations_; }
-  /// The linear algebra, for example to read its counters.
+  /// The linear algebra, for example to read its counters. The intrinsic Delaunay solve of
+  /// `Quasiisothermic_parameterization` factorizes with it too.
   Solver_traits& solver_traits() { return traits_; }
 
   /// The largest number of preconditioned conjugate gradient iterations with the

@@ -8,6 +8,7 @@
 #include <CGAL/Quasiisothermic_layout/Discrete_conformal_map_solver.h>
 #include <CGAL/Quasiisothermic_layout/boundary_angles.h>
 #include <CGAL/Quasiisothermic_layout/cut_graph.h>
+#include <CGAL/Quasiisothermic_layout/Sparse_cholesky_solver_traits.h>
 #include <CGAL/Quasiisothermic_layout/internal/Indexed_triangle_mesh.h>
 #include <CGAL/Quasiisothermic_layout/internal/Stopwatch.h>
 #include <CGAL/Quasiisothermic_layout/internal/intrinsic_delaunay.h>
@@ -27,6 +28,8 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace CGAL {
@@ -72,6 +75,29 @@ inline double grid_spacing(double surface_area, double mean_edge_length, const P
 /// This map takes the circumcircle of every triangle to the circumcircle of its image, so it
 /// is continuous across edges; the affine one (all \f$w_i = 1\f$) is not in that sense.
 inline double projective_weight(double log_scale) { return std::exp(-log_scale); }
+
+namespace internal {
+
+// The linear algebra of a model of `ConformalSolver`: its optional `Solver_traits` type, or
+// the package's default.
+template <class Solver>
+typename Solver::Solver_traits conformal_solver_traits(int);
+template <class Solver>
+Default_sparse_cholesky_solver_traits conformal_solver_traits(long);
+template <class Solver>
+using Conformal_solver_traits = decltype(conformal_solver_traits<Solver>(0));
+
+// Whether a model of `ConformalSolver` gives access to its traits object (the optional
+// `Solver_traits& solver_traits()`).
+template <class Solver>
+auto has_solver_traits_object(int)
+  -> std::is_same<decltype(std::declval<Solver&>().solver_traits()), Conformal_solver_traits<Solver>&>;
+template <class Solver>
+std::false_type has_solver_traits_object(long);
+template <class Solver>
+constexpr bool has_solver_traits_object_v = decltype(has_solver_traits_object<Solver>(0))::value;
+
+} // namespace internal
 
 /// \ingroup PkgQuasiisothermicLayoutRef
 ///
@@ -134,7 +160,10 @@ struct Parameterization_report
 ///
 /// \tparam TriangleMesh a model of `FaceListGraph` and `EdgeListGraph`: a triangulated disk,
 ///         oriented (the orientation gives the normal of the \f$\alpha\f$ convention)
-/// \tparam ConformalSolver a model of `ConformalSolver`.
+/// \tparam ConformalSolver a model of `ConformalSolver`. The intrinsic Delaunay solve of
+///         step 3 factorizes with its linear algebra: its traits object when it has
+///         `solver_traits()`, else a default-constructed `Solver_traits` when it has that
+///         type, else `Default_sparse_cholesky_solver_traits`.
 ///         <b>%Default:</b> `Discrete_conformal_map_solver<TriangleMesh>`
 template <class TriangleMesh, class ConformalSolver = Discrete_conformal_map_solver<TriangleMesh>>
 class Quasiisothermic_parameterization
@@ -296,8 +325,7 @@ public:
       internal::Intrinsic_solve_result flipped;
       try
       {
-        flipped = internal::solve_conformal_with_intrinsic_flips<Default_sparse_cholesky_solver_traits>(
-          triangulation, target, u, 1e-10, 100);
+        flipped = solve_with_intrinsic_flips(triangulation, target, u);
       }
       catch(const std::runtime_error& e)
       {
@@ -391,6 +419,21 @@ public:
   }
 
 private:
+  // The solve on the intrinsic triangulation, with the linear algebra of the conformal
+  // solver: its traits object when it gives access to it, else one of its `Solver_traits`
+  // type, else the default.
+  internal::Intrinsic_solve_result solve_with_intrinsic_flips(internal::Intrinsic_triangulation& triangulation,
+                                                              const std::vector<double>& target, std::vector<double>& u)
+  {
+    if constexpr(internal::has_solver_traits_object_v<ConformalSolver>)
+      return internal::solve_conformal_with_intrinsic_flips(solver_.solver_traits(), triangulation, target, u, 1e-10, 100);
+    else
+    {
+      internal::Conformal_solver_traits<ConformalSolver> traits;
+      return internal::solve_conformal_with_intrinsic_flips(traits, triangulation, target, u, 1e-10, 100);
+    }
+  }
+
   static double signed_area(const std::array<std::array<double, 2>, 3>& c)
   {
     return 0.5 * ((c[1][0] - c[0][0]) * (c[2][1] - c[0][1]) - (c[1][1] - c[0][1]) * (c[2][0] - c[0][0]));

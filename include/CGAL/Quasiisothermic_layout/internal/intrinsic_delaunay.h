@@ -272,14 +272,16 @@ struct Intrinsic_solve_result
 };
 
 /// Newton's method with a backtracking line search on the energy, where every trial point
-/// first flips `tri` to its Delaunay triangulation. `u` is the initial guess and the result;
-/// the gauge vertex n-1 keeps its value. Throws std::runtime_error with the reason when the
-/// tolerance is not reached. The result can still have degenerate triangles next to the
-/// fixed edges, which may not flip; it names those edges.
+/// first flips `tri` to its Delaunay triangulation. The Hessians are factorized with
+/// `traits`, a model of `SparseLinearAlgebraWithFactorTraits_d`; their sparsity pattern
+/// changes with the flips. `u` is the initial guess and the result; the gauge vertex n-1
+/// keeps its value. Throws std::runtime_error with the reason when the tolerance is not
+/// reached. The result can still have degenerate triangles next to the fixed edges, which
+/// may not flip; it names those edges.
 template <class SolverTraits>
-Intrinsic_solve_result solve_conformal_with_intrinsic_flips(Intrinsic_triangulation& tri, const std::vector<double>& target,
-                                                            std::vector<double>& u, double tolerance,
-                                                            std::size_t max_iterations)
+Intrinsic_solve_result solve_conformal_with_intrinsic_flips(SolverTraits& traits, Intrinsic_triangulation& tri,
+                                                            const std::vector<double>& target, std::vector<double>& u,
+                                                            double tolerance, std::size_t max_iterations)
 {
   const std::size_t n = target.size();
   const int gauge = int(n) - 1;
@@ -311,7 +313,6 @@ Intrinsic_solve_result solve_conformal_with_intrinsic_flips(Intrinsic_triangulat
     double shift = 0;
     for(int attempt = 0; attempt < 4 && !solved; ++attempt)
     {
-      SolverTraits traits; // the pattern changes with the flips
       typename SolverTraits::Matrix H(static_cast<int>(n - 1));
       std::vector<double> diagonal(n, shift);
       for(std::size_t e = 0; e < tri.number_of_edges(); ++e)
