@@ -13,8 +13,6 @@
 
 #include <boost/graph/graph_traits.hpp>
 
-#include <cmath>
-
 namespace CGAL {
 namespace Quasiisothermic_layout {
 namespace internal {

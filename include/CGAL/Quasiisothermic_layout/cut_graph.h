@@ -15,7 +15,6 @@
 
 #include <cmath>
 #include <cstddef>
-#include <functional>
 #include <limits>
 #include <queue>
 #include <stdexcept>

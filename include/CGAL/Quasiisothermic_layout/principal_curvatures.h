@@ -14,7 +14,6 @@
 #include <CGAL/tags.h>
 
 #include <stdexcept>
-#include <string>
 
 namespace CGAL {
 namespace Quasiisothermic_layout {
