@@ -12,11 +12,13 @@
 #include <CGAL/Quasiisothermic_layout/Sparse_cholesky_solver_traits.h>
 #include <CGAL/Quasiisothermic_layout/boundary_angles.h>
 #include <CGAL/Quasiisothermic_layout/curvature_line_angles.h>
-#include <CGAL/Quasiisothermic_layout/curvature_line_singularities.h>
+#include <CGAL/Quasiisothermic_layout/detect_curvature_line_cones.h>
 #include <CGAL/Quasiisothermic_layout/extract_quad_mesh.h>
 #include <CGAL/Quasiisothermic_layout/incircles.h>
+#include <CGAL/Quasiisothermic_layout/internal/Indexed_triangle_mesh.h>
 #include <CGAL/Quasiisothermic_layout/internal/Stopwatch.h>
 #include <CGAL/Quasiisothermic_layout/internal/constants.h>
+#include <CGAL/Quasiisothermic_layout/internal/surface_topology.h>
 #include <CGAL/Quasiisothermic_layout/interpolate_principal_curvatures.h>
 #include <CGAL/Quasiisothermic_layout/modulus.h>
 #include <CGAL/Quasiisothermic_layout/optimize_s_isothermic.h>
@@ -40,7 +42,6 @@
 #include <cmath>
 #include <cstddef>
 #include <optional>
-#include <type_traits>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -49,22 +50,6 @@
 
 namespace CGAL {
 namespace Quasiisothermic_layout {
-
-namespace internal {
-
-// The linear algebra of a ConformalSolver: its Solver_traits when it has one.
-template <class Solver, class = void>
-struct Solver_traits_of
-{
-  using type = Default_sparse_cholesky_solver_traits;
-};
-template <class Solver>
-struct Solver_traits_of<Solver, std::void_t<typename Solver::Solver_traits>>
-{
-  using type = typename Solver::Solver_traits;
-};
-
-} // namespace internal
 
 /// \ingroup PkgQuasiisothermicLayoutRef
 ///
@@ -310,7 +295,7 @@ public:
     ConformalSolver,
     Discrete_conformal_map_solver<TriangleMesh, typename Default::Get<SolverTraits, Default_sparse_cholesky_solver_traits>::type>>::type;
   /// The linear algebra.
-  using Solver_traits = typename Default::Get<SolverTraits, typename internal::Solver_traits_of<Conformal_solver>::type>::type;
+  using Solver_traits = typename Default::Get<SolverTraits, internal::Conformal_solver_traits<Conformal_solver>>::type;
   using Cone_type = Cone<vertex_descriptor>;                          ///< a cone
   using Report = Quasiisothermic_layout_report<vertex_descriptor>;    ///< what `compute()` did
   using Options = Quasiisothermic_layout_options;                     ///< the options
@@ -449,7 +434,7 @@ private:
   {
     if(options.cones == Cone_choice::given) report_.cones = given_cones_;
     report_.cone_choice = options.cones;
-    internal::check_triangulated_disk(tm_);
+    internal::check_triangulated_disk(internal::make_indexed_triangle_mesh(tm_, parameters::vertex_point_map(vpm_)));
     split_slivers(options.max_boundary_opposite_angle);
 
     Curvature_line_singularity_parameters detection = options.cone_detection;

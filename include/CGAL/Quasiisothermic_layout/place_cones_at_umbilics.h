@@ -6,7 +6,7 @@
 
 #include <CGAL/Quasiisothermic_layout/Cone.h>
 #include <CGAL/Quasiisothermic_layout/Inserted_vertex.h>
-#include <CGAL/Quasiisothermic_layout/curvature_line_singularities.h>
+#include <CGAL/Quasiisothermic_layout/detect_curvature_line_cones.h>
 
 #include <CGAL/boost/graph/Euler_operations.h>
 #include <CGAL/boost/graph/helpers.h>
