@@ -12,7 +12,9 @@
 //   the cones, and the same quad mesh wherever the cut is put;
 // - seams that are pure grid symmetries; invariance under re-indexing, grid symmetries of
 //   the layout and rigid motions; the projective lifting against its circumcircle property;
-// - the remesh stage of qiso.
+// - the remesh stage of qiso;
+// - the seamless correction before it: the same layout with every kind of solver traits
+//   model, a failing factorization.
 
 #include "reference_surfaces.h"
 
@@ -20,13 +22,16 @@
 #include "../../src/qiso/stage_remesh.h"
 
 #include <CGAL/Quasiisothermic_layout/Quasiisothermic_parameterization.h>
+#include <CGAL/Quasiisothermic_layout/Sparse_cholesky_solver_traits.h>
 #include <CGAL/Quasiisothermic_layout/curvature_line_angles.h>
 #include <CGAL/Quasiisothermic_layout/extract_quad_mesh.h>
+#include <CGAL/Quasiisothermic_layout/seamless_layout.h>
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Eigen_solver_traits.h>
 #include <CGAL/Exact_rational.h>
 #include <CGAL/Polyhedron_3.h>
 #include <CGAL/Surface_mesh.h>
@@ -41,7 +46,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <random>
 #include <set>
@@ -1784,6 +1791,155 @@ TEST(QuadExtraction, QisoRemeshStageFromTheCommandLine)
   expect_valid_disk(q, c);
   EXPECT_GE(double(c.sizes.at(4)) / double(q.number_of_faces()), 0.85);
   std::filesystem::remove_all(dir);
+}
+
+// ---------------------------------------------------------------------------------------
+// The seamless correction before the extraction: its linear algebra through every kind of
+// solver traits model.
+// ---------------------------------------------------------------------------------------
+
+/// A reference surface with its exact curvature line angles, parameterized with `cones`.
+struct Parameterized_surface
+{
+  Mesh mesh;
+  Uv_map uv;
+  Scale_map log_scale;
+  Mesh::Property_map<Mesh::Edge_index, bool> seam;
+  std::vector<QL::Cone<vertex_descriptor>> cones;
+  QL::Parameterization_report report;
+
+  std::vector<K::Point_2> corners() const
+  {
+    std::vector<K::Point_2> c;
+    for(halfedge_descriptor h : mesh.halfedges())
+      if(!mesh.is_border(h)) c.push_back(uv[h]);
+    return c;
+  }
+  void set_corners(const std::vector<K::Point_2>& c)
+  {
+    std::size_t i = 0;
+    for(halfedge_descriptor h : mesh.halfedges())
+      if(!mesh.is_border(h)) uv[h] = c[i++];
+  }
+};
+
+/// The parameterization of `ref`, with cones at the vertices nearest to its exact umbilics
+/// when `with_cones`.
+std::unique_ptr<Parameterized_surface> parameterize_reference(const Reference_surfaces::Reference_mesh& ref, bool with_cones)
+{
+  auto p = std::make_unique<Parameterized_surface>();
+  p->mesh = to_mesh(ref);
+  auto dmax = p->mesh.add_property_map<vertex_descriptor, K::Vector_3>("v:dmax").first;
+  for(vertex_descriptor v : p->mesh.vertices())
+  {
+    const Vec3& d = ref.frames[std::size_t(v)].dmax;
+    dmax[v] = K::Vector_3(d.x(), d.y(), d.z());
+  }
+  auto alpha = p->mesh.add_property_map<Mesh::Edge_index, double>("e:alpha").first;
+  QL::compute_curvature_line_angles(p->mesh, dmax, alpha);
+  if(with_cones)
+    for(const auto& u : ref.umbilics)
+    {
+      std::size_t nearest = 0;
+      for(std::size_t i = 0; i < ref.parameters.size(); ++i)
+        if((ref.parameters[i] - u.st).norm() < (ref.parameters[nearest] - u.st).norm()) nearest = i;
+      p->cones.push_back({vertex_descriptor(Mesh::size_type(nearest)), u.twice_index});
+    }
+  p->uv = p->mesh.add_property_map<halfedge_descriptor, K::Point_2>("h:uv").first;
+  p->log_scale = p->mesh.add_property_map<vertex_descriptor, double>("v:log_scale", 0).first;
+  p->seam = p->mesh.add_property_map<Mesh::Edge_index, bool>("e:seam", false).first;
+  p->report =
+    QL::Quasiisothermic_parameterization<Mesh>().parameterize(p->mesh, alpha, p->cones, p->uv, p->log_scale, p->seam);
+  return p;
+}
+
+/// A model of `SparseLinearAlgebraWithFactorTraits_d` that is none of the package's own:
+/// Eigen's simplicial LDL^T through `CGAL::Eigen_solver_traits`, counting its calls (in
+/// counters that its copies share); with `fail`, every factorization fails.
+struct Counting_solver_traits
+{
+  using Base = CGAL::Eigen_solver_traits<Eigen::SimplicialLDLT<CGAL::Eigen_sparse_matrix<double>::EigenType>>;
+  using Matrix = Base::Matrix;
+  using Vector = Base::Vector;
+  using NT = Base::NT;
+  struct Counts
+  {
+    std::size_t factorizations = 0, solves = 0;
+  };
+
+  bool factor(const Matrix& A, NT& D)
+  {
+    ++counts->factorizations;
+    return !fail && base.factor(A, D);
+  }
+  bool linear_solver(const Vector& B, Vector& X)
+  {
+    ++counts->solves;
+    return base.linear_solver(B, X);
+  }
+  bool linear_solver(const Matrix& A, const Vector& B, Vector& X, NT& D) { return factor(A, D) && linear_solver(B, X); }
+
+  Base base;
+  std::shared_ptr<Counts> counts = std::make_shared<Counts>();
+  bool fail = false;
+};
+
+TEST(SeamlessCorrection, EveryKindOfSolverTraitsGivesTheSameLayout)
+{
+  // The paraboloid with its two lemons: the package's CHOLMOD model (the default), its Eigen
+  // simplicial models, CGAL's Eigen_solver_traits and a model of the concept that is none
+  // of these give the same corrected layout.
+  const Reference_surfaces::Reference_mesh ref = Reference_surfaces::make_reference_mesh("paraboloid", 2000);
+  const auto p = parameterize_reference(ref, true);
+  ASSERT_EQ(p->cones.size(), 2u);
+  const std::vector<K::Point_2> input = p->corners();
+  auto correct = [&](auto solver_traits) {
+    p->set_corners(input);
+    const QL::Seamless_layout_report s =
+      QL::make_seamless(p->mesh, p->uv, p->seam, p->cones, QL::Seamless_layout_parameters(),
+                        CGAL::parameters::sparse_linear_solver(solver_traits));
+    EXPECT_EQ(s.cones, 2u);
+    EXPECT_LE(s.max_seam_defect, 1e-9);
+    EXPECT_LE(s.max_cone_offset, 1e-9);
+    EXPECT_GT(s.max_displacement, 1e-3); // the input is not seamless: the correction moves it
+    return p->corners();
+  };
+  const std::vector<K::Point_2> reference = correct(QL::Default_sparse_cholesky_solver_traits());
+  Counting_solver_traits counting;
+  const std::vector<std::pair<std::string, std::vector<K::Point_2>>> layouts = {
+    {"Simplicial_ldlt_solver_traits", correct(QL::Simplicial_ldlt_solver_traits())},
+    {"Sparse_cholesky_solver_traits<SimplicialLLT>",
+     correct(QL::Sparse_cholesky_solver_traits<Eigen::SimplicialLLT<Eigen::SparseMatrix<double>>>())},
+    {"Eigen_solver_traits<SimplicialLDLT>",
+     correct(CGAL::Eigen_solver_traits<Eigen::SimplicialLDLT<CGAL::Eigen_sparse_matrix<double>::EigenType>>())},
+    {"a model of the concept", correct(counting)}};
+  for(const auto& [name, layout] : layouts)
+  {
+    double difference = 0;
+    for(std::size_t i = 0; i < layout.size(); ++i)
+      difference = std::max({difference, std::abs(layout[i].x() - reference[i].x()),
+                             std::abs(layout[i].y() - reference[i].y())});
+    EXPECT_LE(difference, 1e-8) << name;
+    std::cout << "[ solvers  ] " << name << ": largest difference to the default model " << difference << " grid units\n";
+  }
+  // The model of the concept factorizes once per solve round and solves one right side at a
+  // time: at least the minimiser and the responses to the four cone coordinates.
+  EXPECT_GE(counting.counts->factorizations, 1u);
+  EXPECT_GE(counting.counts->solves, 5 * counting.counts->factorizations);
+}
+
+TEST(SeamlessCorrection, AFailingFactorizationIsReportedAndLeavesTheLayout)
+{
+  const Reference_surfaces::Reference_mesh ref = Reference_surfaces::make_reference_mesh("paraboloid", 1000);
+  const auto p = parameterize_reference(ref, true);
+  const std::vector<K::Point_2> input = p->corners();
+  Counting_solver_traits failing;
+  failing.fail = true;
+  EXPECT_THROW(QL::make_seamless(p->mesh, p->uv, p->seam, p->cones, QL::Seamless_layout_parameters(),
+                                 CGAL::parameters::sparse_linear_solver(failing)),
+               QL::Seamless_layout_error);
+  EXPECT_EQ(failing.counts->factorizations, 1u);
+  EXPECT_TRUE(p->corners() == input);
 }
 
 } // namespace

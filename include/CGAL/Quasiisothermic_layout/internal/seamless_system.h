@@ -3,10 +3,13 @@
 //
 // The linear algebra of the seamless correction: points of the layout as affine functions of
 // reduced unknowns (the transitions substituted), and an equality-constrained quadratic
-// minimisation by the method of multipliers on one sparse Cholesky factorisation.
+// minimisation by the method of multipliers on one sparse Cholesky factorisation, made with
+// the factorization that the user's solver traits select.
 
 #ifndef CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_SEAMLESS_SYSTEM_H
 #define CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_SEAMLESS_SYSTEM_H
+
+#include <CGAL/Quasiisothermic_layout/Sparse_cholesky_solver_traits.h>
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
@@ -20,6 +23,7 @@
 #include <cstddef>
 #include <limits>
 #include <memory>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -76,15 +80,25 @@ struct Affine_point
   }
 };
 
+// The factorizations of `Constrained_quadratic_solver`. Each factorizes a symmetric matrix
+// given by its lower triangle and solves with it:
+//   bool factorize(const Eigen::Map<const Eigen::SparseMatrix<double>>& lower);
+//       true on success; the sparsity pattern is the same in every call
+//   bool solve_add(const Eigen::MatrixXd& right, Eigen::MatrixXd& x);
+//       adds the solutions for the columns of `right` to `x`; false when it fails
+//   void release_workspace();
+//       frees what the solves keep between calls
+
+using Lower_triangle = Eigen::Map<const Eigen::SparseMatrix<double>>;
+
 #ifdef CGAL_QISO_USE_CHOLMOD
 /// CHOLMOD's supernodal \f$LL^T\f$ of a matrix of 2x2 blocks, ordered by a nested dissection
 /// (METIS, else AMD) of the graph of its blocks: half the nodes and a quarter of the edges
-/// of the scalar graph, so the ordering is cheap, and the blocks stay together.
+/// of the scalar graph, so the ordering is cheap, and the blocks stay together. Solves
+/// several right sides at once.
 class Cholmod_block_cholesky
 {
 public:
-  using Sparse = Eigen::SparseMatrix<double>;
-
   Cholmod_block_cholesky()
   {
     cholmod_start(&common_);
@@ -100,35 +114,17 @@ public:
   Cholmod_block_cholesky(const Cholmod_block_cholesky&) = delete;
   Cholmod_block_cholesky& operator=(const Cholmod_block_cholesky&) = delete;
 
-  /// Orders the blocks from the lower triangle `blocks_lower` of the block graph (a pattern).
-  void order(Sparse& blocks_lower)
+  /// Factorizes `lower`, a matrix of 2x2 blocks; the ordering and the symbolic analysis of
+  /// the first call are reused.
+  bool factorize(const Lower_triangle& lower)
   {
-    cholmod_sparse graph = view(blocks_lower);
-    graph.xtype = CHOLMOD_PATTERN;
-    std::vector<int> block_order(std::size_t(blocks_lower.rows()));
-    if(!cholmod_metis(&graph, nullptr, 0, 1, block_order.data(), &common_) &&
-       !cholmod_amd(&graph, nullptr, 0, block_order.data(), &common_))
-      block_order.clear();
-    common_.status = CHOLMOD_OK;
-    order_.clear();
-    for(int b : block_order)
-    {
-      order_.push_back(2 * b);
-      order_.push_back(2 * b + 1);
-    }
-  }
-
-  /// Factorises the matrix of lower triangle pattern `A` and values `values`; the symbolic
-  /// analysis of the first call is reused.
-  bool factorize(Sparse& A, double* values)
-  {
-    cholmod_sparse a = view(A);
-    a.x = values;
+    cholmod_sparse a = view(lower);
     if(factor_ == nullptr)
     {
+      std::vector<int> order = block_order(lower);
       common_.nmethods = 1;
-      common_.method[0].ordering = order_.empty() ? CHOLMOD_AMD : CHOLMOD_GIVEN;
-      factor_ = cholmod_analyze_p(&a, order_.empty() ? nullptr : order_.data(), nullptr, 0, &common_);
+      common_.method[0].ordering = order.empty() ? CHOLMOD_AMD : CHOLMOD_GIVEN;
+      factor_ = cholmod_analyze_p(&a, order.empty() ? nullptr : order.data(), nullptr, 0, &common_);
       if(factor_ == nullptr) return false;
     }
     cholmod_factorize(&a, factor_, &common_);
@@ -136,7 +132,7 @@ public:
   }
 
   /// Adds the solution for `right` to `x`.
-  void solve_add(const Eigen::MatrixXd& right, Eigen::MatrixXd& x)
+  bool solve_add(const Eigen::MatrixXd& right, Eigen::MatrixXd& x)
   {
     cholmod_dense b;
     b.nrow = std::size_t(right.rows());
@@ -147,8 +143,9 @@ public:
     b.z = nullptr;
     b.xtype = CHOLMOD_REAL;
     b.dtype = CHOLMOD_DOUBLE;
-    cholmod_solve2(CHOLMOD_A, factor_, &b, nullptr, &x_, nullptr, &y_, &e_, &common_);
+    if(!cholmod_solve2(CHOLMOD_A, factor_, &b, nullptr, &x_, nullptr, &y_, &e_, &common_)) return false;
     x += Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(x_->x), right.rows(), right.cols());
+    return true;
   }
 
   /// Frees the work arrays of the solves.
@@ -159,16 +156,57 @@ public:
   }
 
 private:
-  static cholmod_sparse view(Sparse& A)
+  // The scalar order of a nested dissection of the graph of the blocks; empty when neither
+  // METIS nor AMD orders it.
+  std::vector<int> block_order(const Lower_triangle& lower)
+  {
+    // The lower triangle of the block graph: the even rows of the even columns.
+    const Eigen::Index blocks = lower.cols() / 2;
+    std::vector<int> start(std::size_t(blocks) + 1, 0), below;
+    for(Eigen::Index b = 0; b < blocks; ++b)
+    {
+      for(Lower_triangle::InnerIterator it(lower, 2 * b); it; ++it)
+        if(it.row() % 2 == 0) below.push_back(int(it.row() / 2));
+      start[std::size_t(b) + 1] = int(below.size());
+    }
+    cholmod_sparse graph;
+    graph.nrow = graph.ncol = std::size_t(blocks);
+    graph.nzmax = below.size();
+    graph.p = start.data();
+    graph.i = below.data();
+    graph.nz = nullptr;
+    graph.x = graph.z = nullptr;
+    graph.stype = -1;
+    graph.itype = CHOLMOD_INT;
+    graph.xtype = CHOLMOD_PATTERN;
+    graph.dtype = CHOLMOD_DOUBLE;
+    graph.sorted = 1;
+    graph.packed = 1;
+    std::vector<int> order(static_cast<std::size_t>(blocks));
+    if(!cholmod_metis(&graph, nullptr, 0, 1, order.data(), &common_) &&
+       !cholmod_amd(&graph, nullptr, 0, order.data(), &common_))
+      order.clear();
+    common_.status = CHOLMOD_OK;
+    std::vector<int> scalar_order;
+    scalar_order.reserve(2 * order.size());
+    for(int b : order)
+    {
+      scalar_order.push_back(2 * b);
+      scalar_order.push_back(2 * b + 1);
+    }
+    return scalar_order;
+  }
+
+  static cholmod_sparse view(const Lower_triangle& A)
   {
     cholmod_sparse a;
     a.nrow = std::size_t(A.rows());
     a.ncol = std::size_t(A.cols());
     a.nzmax = std::size_t(A.nonZeros());
-    a.p = A.outerIndexPtr();
-    a.i = A.innerIndexPtr();
+    a.p = const_cast<int*>(A.outerIndexPtr());
+    a.i = const_cast<int*>(A.innerIndexPtr());
     a.nz = nullptr;
-    a.x = A.valuePtr();
+    a.x = const_cast<double*>(A.valuePtr());
     a.z = nullptr;
     a.stype = -1; // the lower triangle
     a.itype = CHOLMOD_INT;
@@ -182,7 +220,135 @@ private:
   cholmod_common common_;
   cholmod_factor* factor_ = nullptr;
   cholmod_dense *x_ = nullptr, *y_ = nullptr, *e_ = nullptr; // workspaces of the solves
-  std::vector<int> order_;
+};
+#endif
+
+/// An Eigen simplicial factorization (`Eigen::SimplicialLLT` or `Eigen::SimplicialLDLT`
+/// of the lower triangle) with its symbolic analysis done once.
+template <class EigenSimplicial>
+class Simplicial_factorization
+{
+public:
+  bool factorize(const Lower_triangle& lower)
+  {
+    if(!analyzed_)
+    {
+      solver_.analyzePattern(lower);
+      analyzed_ = true;
+    }
+    solver_.factorize(lower);
+    return solver_.info() == Eigen::Success;
+  }
+  bool solve_add(const Eigen::MatrixXd& right, Eigen::MatrixXd& x)
+  {
+    x += solver_.solve(right);
+    return solver_.info() == Eigen::Success;
+  }
+  void release_workspace() {}
+
+private:
+  EigenSimplicial solver_;
+  bool analyzed_ = false;
+};
+
+/// An \f$LL^T\f$ factorization `Primary` that falls back to Eigen's simplicial \f$LDL^T\f$
+/// when the matrix is not positive definite in floating point.
+template <class Primary>
+class With_ldlt_fallback
+{
+public:
+  bool factorize(const Lower_triangle& lower)
+  {
+    ldlt_.reset();
+    if(primary_.factorize(lower)) return true;
+    ldlt_ = std::make_unique<Ldlt>(lower);
+    return ldlt_->info() == Eigen::Success;
+  }
+  bool solve_add(const Eigen::MatrixXd& right, Eigen::MatrixXd& x)
+  {
+    if(!ldlt_) return primary_.solve_add(right, x);
+    x += ldlt_->solve(right);
+    return ldlt_->info() == Eigen::Success;
+  }
+  void release_workspace() { primary_.release_workspace(); }
+
+private:
+  using Ldlt = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>>;
+  Primary primary_;
+  std::unique_ptr<Ldlt> ldlt_;
+};
+
+/// Any model of `SparseLinearAlgebraWithFactorTraits_d`: the whole matrix as its `Matrix`,
+/// `factor()`, and `linear_solver()` one right side at a time.
+template <class SolverTraits>
+class Solver_traits_factorization
+{
+public:
+  explicit Solver_traits_factorization(const SolverTraits& traits) : traits_(traits) {}
+
+  bool factorize(const Lower_triangle& lower)
+  {
+    // The matrix lives as long as the factorization: a model may keep a reference to it.
+    matrix_ = std::make_unique<Matrix>(static_cast<int>(lower.cols()));
+    for(Eigen::Index j = 0; j < lower.outerSize(); ++j)
+      for(Lower_triangle::InnerIterator it(lower, j); it; ++it)
+      {
+        matrix_->set_coef(std::size_t(it.row()), std::size_t(j), it.value(), true);
+        if(it.row() != j) matrix_->set_coef(std::size_t(j), std::size_t(it.row()), it.value(), true);
+      }
+    return traits_.factor(*matrix_, D_);
+  }
+
+  bool solve_add(const Eigen::MatrixXd& right, Eigen::MatrixXd& x)
+  {
+    const int n = static_cast<int>(right.rows());
+    Vector b(n), solution(n);
+    for(Eigen::Index c = 0; c < right.cols(); ++c)
+    {
+      for(int i = 0; i < n; ++i) b[i] = right(i, c);
+      if(!traits_.linear_solver(b, solution)) return false;
+      for(int i = 0; i < n; ++i) x(i, c) += double(solution[i]) / double(D_);
+    }
+    return true;
+  }
+  void release_workspace() {}
+
+private:
+  using Matrix = typename SolverTraits::Matrix;
+  using Vector = typename SolverTraits::Vector;
+  SolverTraits traits_;
+  std::unique_ptr<Matrix> matrix_;
+  typename SolverTraits::NT D_ = 1;
+};
+
+/// The factorization that `Constrained_quadratic_solver` makes with a model of
+/// `SparseLinearAlgebraWithFactorTraits_d`: the package's own models select the
+/// factorization they stand for, applied to the lower triangle directly (CHOLMOD's with
+/// its block ordering); any other model is used through its interface.
+template <class SolverTraits>
+struct Constrained_factorization
+{
+  using type = Solver_traits_factorization<SolverTraits>;
+};
+template <int UpLo, class Ordering>
+struct Constrained_factorization<
+  Sparse_cholesky_solver_traits<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, UpLo, Ordering>>>
+{
+  using type = Simplicial_factorization<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Ordering>>;
+};
+template <int UpLo, class Ordering>
+struct Constrained_factorization<
+  Sparse_cholesky_solver_traits<Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, UpLo, Ordering>>>
+{
+  using type =
+    With_ldlt_fallback<Simplicial_factorization<Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Ordering>>>;
+};
+#ifdef CGAL_QISO_USE_CHOLMOD
+template <int UpLo>
+struct Constrained_factorization<
+  Sparse_cholesky_solver_traits<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, UpLo>>>
+{
+  using type = With_ldlt_fallback<Cholmod_block_cholesky>;
 };
 #endif
 
@@ -190,10 +356,10 @@ private:
 /// positive definite \f$A\f$ and any consistent rows \f$C\f$ (dependent ones too), for
 /// several right sides \f$(f, d)\f$ at once.
 ///
-/// Method of multipliers: \f$M = A + \rho C^T C\f$ is factorised once (CHOLMOD's supernodal
-/// \f$LL^T\f$ when available, else Eigen's simplicial one, an \f$LDL^T\f$ should that fail),
-/// and from the residuals \f$r = f - A z - C^T\lambda\f$, \f$s = d - C z\f$ against the
-/// exact system every step solves \f$M\,\delta z = r + \rho C^T s\f$ and sets
+/// Method of multipliers: \f$M = A + \rho C^T C\f$ is factorised once (with the
+/// factorization `Constrained_factorization` selects for `SolverTraits`), and from the
+/// residuals \f$r = f - A z - C^T\lambda\f$, \f$s = d - C z\f$ against the exact system
+/// every step solves \f$M\,\delta z = r + \rho C^T s\f$ and sets
 /// \f$\lambda \leftarrow \lambda - \rho\,(d - C z)\f$. The multiplier error shrinks by
 /// \f$1/(1 + \rho\sigma)\f$ per step, \f$\sigma\f$ the eigenvalues of \f$C A^{-1} C^T\f$ on
 /// its range, while the round-off of the stiff factor is refined away, so a few steps reach
@@ -201,6 +367,9 @@ private:
 ///
 /// The sparsity pattern (lower triangle, in blocks of two unknowns) is fixed at construction,
 /// so that refactorisations with new values of \f$A\f$ reuse the symbolic analysis.
+///
+/// \tparam SolverTraits a model of `SparseLinearAlgebraWithFactorTraits_d`
+template <class SolverTraits>
 class Constrained_quadratic_solver
 {
 public:
@@ -208,10 +377,11 @@ public:
 
   /// `blocks` blocks of unknowns; `pairs_of` calls its argument with every pair of blocks
   /// (in any order, repeats allowed) that `A` couples; `rows` are the rows of `C`
-  /// as (unknown, coefficient) lists without repeated unknowns.
+  /// as (unknown, coefficient) lists without repeated unknowns; `traits` the linear algebra.
   template <class PairsOf>
-  Constrained_quadratic_solver(int blocks, PairsOf pairs_of, const std::vector<std::vector<std::pair<int, double>>>& rows)
-    : size_(2 * Eigen::Index(blocks))
+  Constrained_quadratic_solver(int blocks, PairsOf pairs_of, const std::vector<std::vector<std::pair<int, double>>>& rows,
+                               const SolverTraits& traits)
+    : size_(2 * Eigen::Index(blocks)), factorization_(make_factorization(traits))
   {
     // Block pattern, compressed by columns: per block column the blocks of larger or equal
     // index it meets. Two passes over the pairs: count, then fill.
@@ -242,8 +412,6 @@ public:
       begin = end;
     }
     start.back() = int(block_nonzeros);
-    below.resize(block_nonzeros);
-    below.shrink_to_fit();
     const std::size_t nonzeros = 4 * block_nonzeros - std::size_t(blocks);
     A_.resize(size_, size_);
     A_.resizeNonZeros(Eigen::Index(nonzeros));
@@ -259,15 +427,6 @@ public:
       }
     A_.outerIndexPtr()[size_] = int(k);
     std::fill(A_.valuePtr(), A_.valuePtr() + nonzeros, 0.0);
-#ifdef CGAL_QISO_USE_CHOLMOD
-    {
-      Sparse graph(blocks, blocks);
-      graph.resizeNonZeros(Eigen::Index(block_nonzeros));
-      std::copy(start.begin(), start.end(), graph.outerIndexPtr());
-      std::copy(below.begin(), below.end(), graph.innerIndexPtr());
-      cholmod_.order(graph);
-    }
-#endif
     below = std::vector<int>();
 
     // C, by rows.
@@ -309,50 +468,48 @@ public:
       for(Row_iterator i(C_, r); i; ++i)
         for(Row_iterator j(C_, r); j; ++j)
           if(i.col() >= j.col()) M_values_[entry(int(i.col()), int(j.col()))] += rho_ * i.value() * j.value();
-    ldlt_.reset();
-#ifdef CGAL_QISO_USE_CHOLMOD
-    if(cholmod_.factorize(A_, M_values_.data())) return true;
-    const Eigen::Map<const Sparse> M(size_, size_, A_.nonZeros(), A_.outerIndexPtr(), A_.innerIndexPtr(), M_values_.data());
-#else
-    const Eigen::Map<const Sparse> M(size_, size_, A_.nonZeros(), A_.outerIndexPtr(), A_.innerIndexPtr(), M_values_.data());
-    if(!llt_)
-    {
-      llt_ = std::make_unique<Simplicial_llt>();
-      llt_->analyzePattern(M);
-    }
-    llt_->factorize(M);
-    if(llt_->info() == Eigen::Success) return true;
-#endif
-    // Not positive definite in floating point: an LDL^T.
-    ldlt_ = std::make_unique<Simplicial_ldlt>(M);
-    return ldlt_->info() == Eigen::Success;
+    return factorization_.factorize(
+      Lower_triangle(size_, size_, A_.nonZeros(), A_.outerIndexPtr(), A_.innerIndexPtr(), M_values_.data()));
   }
 
-  /// The minimisers for the columns of `f` (forces) and `d` (constraint values). `residual`
-  /// gets the largest normwise backward error reached, of the stationarity and of the
-  /// constraints; the steps stop at round-off or when they no longer gain. The columns are
-  /// solved a few at a time, which keeps the dense work arrays small.
-  Eigen::MatrixXd solve(const Eigen::MatrixXd& f, const Eigen::MatrixXd& d, double& residual)
+  /// The minimisers `z` for the columns of `f` (forces) and `d` (constraint values).
+  /// `residual` gets the largest normwise backward error reached, of the stationarity and of
+  /// the constraints; the steps stop at round-off or when they no longer gain. The columns
+  /// are solved a few at a time, which keeps the dense work arrays small. Returns false when
+  /// a solve with the factorization fails.
+  bool solve(const Eigen::MatrixXd& f, const Eigen::MatrixXd& d, Eigen::MatrixXd& z, double& residual)
   {
     constexpr Eigen::Index columns_at_once = 3;
-    Eigen::MatrixXd z(size_, f.cols());
+    z.resize(size_, f.cols());
     residual = 0;
-    for(Eigen::Index first = 0; first < f.cols(); first += columns_at_once)
+    bool solved = true;
+    for(Eigen::Index first = 0; first < f.cols() && solved; first += columns_at_once)
     {
       const Eigen::Index k = std::min(columns_at_once, f.cols() - first);
-      double chunk_residual = 0;
-      z.middleCols(first, k) = solve_columns(f.middleCols(first, k), d.middleCols(first, k), chunk_residual);
-      residual = std::max(residual, chunk_residual);
+      Eigen::MatrixXd columns;
+      double columns_residual = 0;
+      solved = solve_columns(f.middleCols(first, k), d.middleCols(first, k), columns, columns_residual);
+      z.middleCols(first, k) = columns;
+      residual = std::max(residual, columns_residual);
     }
-    release_workspace();
-    return z;
+    factorization_.release_workspace();
+    return solved;
   }
 
 private:
-  Eigen::MatrixXd solve_columns(const Eigen::MatrixXd& f, const Eigen::MatrixXd& d, double& residual)
+  using Factorization = typename Constrained_factorization<SolverTraits>::type;
+  using Row_iterator = Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator;
+
+  static Factorization make_factorization(const SolverTraits& traits)
+  {
+    if constexpr(std::is_constructible<Factorization, const SolverTraits&>::value) return Factorization(traits);
+    else return Factorization();
+  }
+
+  bool solve_columns(const Eigen::MatrixXd& f, const Eigen::MatrixXd& d, Eigen::MatrixXd& z, double& residual)
   {
     const Eigen::Index k = f.cols();
-    Eigen::MatrixXd z = Eigen::MatrixXd::Zero(size_, k);
+    z = Eigen::MatrixXd::Zero(size_, k);
     Eigen::MatrixXd lambda = Eigen::MatrixXd::Zero(C_.rows(), k);
     Eigen::MatrixXd r(size_, k), s(C_.rows(), k);
     // Per residual (stationarity, feasibility): its round-off and its last value. (On a
@@ -389,7 +546,7 @@ private:
       }
       if(done) break;
       add_transposed_rows(rho_, s, r);
-      factor_solve_add(r, z);
+      if(!factorization_.solve_add(r, z)) return false;
       if(C_.rows() > 0)
       {
         s = d;
@@ -397,7 +554,7 @@ private:
         lambda -= rho_ * s;
       }
     }
-    return z;
+    return true;
   }
 
   /// `x += factor * C^T y`, without a dense temporary.
@@ -407,13 +564,6 @@ private:
       for(Row_iterator it(C_, r); it; ++it) x.row(it.col()) += (factor * it.value()) * y.row(r);
   }
 
-  void release_workspace()
-  {
-#ifdef CGAL_QISO_USE_CHOLMOD
-    cholmod_.release_workspace();
-#endif
-  }
-
   Eigen::Index entry(int row, int column) const
   {
     const int* begin = A_.innerIndexPtr() + A_.outerIndexPtr()[column];
@@ -421,33 +571,12 @@ private:
     return Eigen::Index(std::lower_bound(begin, end, row) - A_.innerIndexPtr());
   }
 
-  void factor_solve_add(const Eigen::MatrixXd& right, Eigen::MatrixXd& x)
-  {
-    if(ldlt_)
-      x += ldlt_->solve(right);
-    else
-#ifdef CGAL_QISO_USE_CHOLMOD
-      cholmod_.solve_add(right, x);
-#else
-      x += llt_->solve(right);
-#endif
-  }
-
-  using Simplicial_llt = Eigen::SimplicialLLT<Sparse, Eigen::Lower, Eigen::AMDOrdering<int>>;
-  using Simplicial_ldlt = Eigen::SimplicialLDLT<Sparse, Eigen::Lower, Eigen::AMDOrdering<int>>;
-
   Eigen::Index size_;
-  Sparse A_;               // lower triangle
+  Sparse A_;                 // lower triangle
   Eigen::SparseMatrix<double, Eigen::RowMajor> C_;
   Eigen::VectorXd M_values_; // A + rho C^T C on the pattern of A
-  using Row_iterator = Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator;
   double A_norm_ = 0, C_norm_ = 0, rho_ = 0;
-#ifdef CGAL_QISO_USE_CHOLMOD
-  Cholmod_block_cholesky cholmod_;
-#else
-  std::unique_ptr<Simplicial_llt> llt_;
-#endif
-  std::unique_ptr<Simplicial_ldlt> ldlt_;
+  Factorization factorization_;
 };
 
 } // namespace internal
