@@ -14,7 +14,8 @@
 //   the layout and rigid motions; the projective lifting against its circumcircle property;
 // - the remesh stage of qiso;
 // - the seamless correction before it: the same layout with every kind of solver traits
-//   model, a failing factorization.
+//   model, a failing factorization; the log scale factors refitted to a conformal layout
+//   against the conformal map's own, under scaling of the layout and of the surface.
 
 #include "reference_surfaces.h"
 
@@ -1795,7 +1796,7 @@ TEST(QuadExtraction, QisoRemeshStageFromTheCommandLine)
 
 // ---------------------------------------------------------------------------------------
 // The seamless correction before the extraction: its linear algebra through every kind of
-// solver traits model.
+// solver traits model, and the log scale factors refitted to a layout.
 // ---------------------------------------------------------------------------------------
 
 /// A reference surface with its exact curvature line angles, parameterized with `cones`.
@@ -1940,6 +1941,52 @@ TEST(SeamlessCorrection, AFailingFactorizationIsReportedAndLeavesTheLayout)
                QL::Seamless_layout_error);
   EXPECT_EQ(failing.counts->factorizations, 1u);
   EXPECT_TRUE(p->corners() == input);
+}
+
+TEST(SeamlessCorrection, RefittedLogScaleOfAConformalLayout)
+{
+  // The torus patch needs no cones: its layout is the conformal map of the metric
+  // e^{(u_i+u_j)/2} l_ij, which the fit recovers on every edge, from any start.
+  const Reference_surfaces::Reference_mesh ref = Reference_surfaces::make_reference_mesh("torus", 1500);
+  const auto p = parameterize_reference(ref, false);
+  ASSERT_EQ(p->report.conformal.intrinsic_flips, 0u); // the relation holds on the mesh's own edges
+  std::vector<double> exact;
+  for(vertex_descriptor v : p->mesh.vertices()) exact.push_back(p->log_scale[v]);
+  auto fitted = p->mesh.add_property_map<vertex_descriptor, double>("v:fitted", 0).first;
+  auto largest_difference = [&](double shift) {
+    double d = 0;
+    for(vertex_descriptor v : p->mesh.vertices()) d = std::max(d, std::abs(fitted[v] - exact[std::size_t(v)] - shift));
+    return d;
+  };
+  const double rms = QL::refit_log_scale(p->mesh, p->uv, fitted);
+  EXPECT_LE(rms, 1e-10);
+  EXPECT_LE(largest_difference(0), 1e-10);
+  std::cout << "[ refit    ] torus: rms " << rms << ", largest difference to the conformal factors "
+            << largest_difference(0) << '\n';
+
+  // The layout scaled by s: every u shifts by log s. Also with a start that conjugate
+  // gradients cannot use, which leaves the fit to a factorization with the solver traits.
+  const std::vector<K::Point_2> input = p->corners();
+  const double s = 3.7;
+  std::vector<K::Point_2> scaled;
+  for(const K::Point_2& c : input) scaled.emplace_back(s * c.x(), s * c.y());
+  p->set_corners(scaled);
+  for(vertex_descriptor v : p->mesh.vertices()) fitted[v] = 0;
+  EXPECT_LE(QL::refit_log_scale(p->mesh, p->uv, fitted), 1e-10);
+  EXPECT_LE(largest_difference(std::log(s)), 1e-10);
+  Counting_solver_traits counting;
+  for(vertex_descriptor v : p->mesh.vertices()) fitted[v] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_LE(QL::refit_log_scale(p->mesh, p->uv, fitted, CGAL::parameters::sparse_linear_solver(counting)), 1e-10);
+  EXPECT_EQ(counting.counts->factorizations, 1u);
+  EXPECT_LE(largest_difference(std::log(s)), 1e-10);
+
+  // The surface's own point map is the default one; another one changes the lengths l_ij:
+  // the surface scaled by 2 halves every scale factor.
+  auto doubled = p->mesh.add_property_map<vertex_descriptor, K::Point_3>("v:doubled").first;
+  for(vertex_descriptor v : p->mesh.vertices())
+    doubled[v] = CGAL::ORIGIN + 2 * (p->mesh.point(v) - CGAL::ORIGIN);
+  EXPECT_LE(QL::refit_log_scale(p->mesh, p->uv, fitted, CGAL::parameters::vertex_point_map(doubled)), 1e-10);
+  EXPECT_LE(largest_difference(std::log(s / 2)), 1e-10);
 }
 
 } // namespace

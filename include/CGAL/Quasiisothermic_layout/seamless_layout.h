@@ -12,9 +12,14 @@
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/boost/graph/named_params_helper.h>
 
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/Sparse>
+
 #include <boost/graph/graph_traits.hpp>
 #include <boost/property_map/property_map.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <stdexcept>
 #include <vector>
@@ -80,9 +85,9 @@ struct Seamless_layout_report
 
 /// \ingroup PkgQuasiisothermicLayoutRef
 ///
-/// Thrown by `make_seamless()` when its linear algebra fails: a factorization or a solve of
-/// the solver traits fails, or the rounded integer constraints are inconsistent (the grid
-/// would stay discontinuous across the cut).
+/// Thrown by `make_seamless()` and `refit_log_scale()` when their linear algebra fails: a
+/// factorization or a solve of the solver traits fails, or the rounded integer constraints
+/// are inconsistent (the grid would stay discontinuous across the cut).
 struct Seamless_layout_error : std::runtime_error
 {
   using std::runtime_error::runtime_error;
@@ -173,6 +178,109 @@ make_seamless(const TriangleMesh& tm, HalfedgeUVMap uv, EdgeSeamMap seam,
   internal::Seamless_correction<TriangleMesh, HalfedgeUVMap, EdgeSeamMap, Solver_traits> correction(tm, uv, seam, settings,
                                                                                                     traits);
   return correction(cones);
+}
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
+/// Fits log scale factors to a layout: the \f$u\f$ that satisfy
+/// \f$|uv_i - uv_j| = e^{(u_i+u_j)/2}\,l_{ij}\f$ in least squares over the edges, i.e.
+/// \f$u_i + u_j = 2\log(|uv_i - uv_j| / l_{ij})\f$, with \f$l_{ij}\f$ the edge lengths of
+/// the mesh. After `make_seamless()` they describe the corrected layout, e.g. for the
+/// projective lifting of `extract_quad_mesh()`; on the layout of a discrete conformal map
+/// (where the relation holds on every edge) they are its log scale factors.
+///
+/// The normal matrix sums \f$\left(\begin{smallmatrix}1&1\\1&1\end{smallmatrix}\right)\f$
+/// over the edges: the signless Laplacian of the edge graph, positive definite as a
+/// triangle mesh is not bipartite, and well conditioned, as every vertex lies on triangles
+/// (odd cycles) of its own. It is solved by conjugate gradients from the values in
+/// `log_scale` (a correction changes them little), and by a factorization with the solver
+/// traits should they not converge. Edges of zero length in the layout or on the surface
+/// are left out.
+///
+/// \tparam TriangleMesh a model of `FaceListGraph` and `EdgeListGraph`
+/// \tparam HalfedgeUVMap a readable property map from halfedges to a 2D point type: for every
+///         non-border halfedge `h`, the corner of `target(h)` in `face(h)`
+/// \tparam VertexLogScaleMap a read-write property map from vertices to `double`: the start
+///         values in, the fitted \f$u\f$ out
+/// \tparam NamedParameters optional `vertex_point_map`; optional `sparse_linear_solver`, a
+///         model of `SparseLinearAlgebraWithFactorTraits_d` (<b>%Default:</b>
+///         `Default_sparse_cholesky_solver_traits`)
+///
+/// \returns the root mean square of the residuals \f$u_i + u_j - 2\log(|uv_i - uv_j| / l_{ij})\f$
+///          over the edges, 0 when no edge has a length
+///
+/// \throws Seamless_layout_error when the system cannot be solved; `log_scale` is unchanged then
+template <class TriangleMesh, class HalfedgeUVMap, class VertexLogScaleMap,
+          class NamedParameters = parameters::Default_named_parameters>
+double refit_log_scale(const TriangleMesh& tm, HalfedgeUVMap uv, VertexLogScaleMap log_scale,
+                       const NamedParameters& np = parameters::default_values())
+{
+  using parameters::choose_parameter;
+  using parameters::get_parameter;
+  using Solver_traits = typename GetSolver<NamedParameters, Default_sparse_cholesky_solver_traits>::type;
+  const auto vpm = choose_parameter(get_parameter(np, internal_np::vertex_point), get_const_property_map(vertex_point, tm));
+  const auto vim = CGAL::get_initialized_vertex_index_map(tm);
+
+  // One equation u_i + u_j = 2 log(|uv edge| / |surface edge|) per edge.
+  const int n = static_cast<int>(num_vertices(tm));
+  std::vector<Eigen::Triplet<double>> triplets;
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
+  struct Equation
+  {
+    int i, j;
+    double right_side;
+  };
+  std::vector<Equation> equations;
+  for(auto e : edges(tm))
+  {
+    auto h = halfedge(e, tm);
+    if(is_border(h, tm)) h = opposite(h, tm);
+    const auto &p = get(uv, prev(h, tm)), &q = get(uv, h);
+    const double flat =
+      std::hypot(CGAL::to_double(q.x()) - CGAL::to_double(p.x()), CGAL::to_double(q.y()) - CGAL::to_double(p.y()));
+    const double surface =
+      std::sqrt(CGAL::to_double(CGAL::squared_distance(get(vpm, source(h, tm)), get(vpm, target(h, tm)))));
+    if(!(flat > 0) || !(surface > 0)) continue;
+    const int i = int(get(vim, source(h, tm))), j = int(get(vim, target(h, tm)));
+    const double right_side = 2 * std::log(flat / surface);
+    equations.push_back({i, j, right_side});
+    for(int a : {i, j})
+    {
+      b[a] += right_side;
+      for(int c : {i, j}) triplets.emplace_back(a, c, 1.0);
+    }
+  }
+  Eigen::SparseMatrix<double> A(n, n);
+  A.setFromTriplets(triplets.begin(), triplets.end());
+
+  Eigen::VectorXd u(n);
+  for(auto v : vertices(tm)) u[int(get(vim, v))] = CGAL::to_double(get(log_scale, v));
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg;
+  cg.setTolerance(1e-13);
+  cg.setMaxIterations(std::max(200, n / 100));
+  cg.compute(A);
+  if(cg.info() == Eigen::Success) u = cg.solveWithGuess(b, u);
+  if(cg.info() != Eigen::Success || !u.allFinite())
+  {
+    Eigen::SparseMatrix<double> lower = A.triangularView<Eigen::Lower>();
+    lower.makeCompressed();
+    internal::Solver_traits_factorization<Solver_traits> factorization(
+      choose_parameter<Solver_traits>(get_parameter(np, internal_np::sparse_linear_solver)));
+    Eigen::MatrixXd x = Eigen::MatrixXd::Zero(n, 1);
+    if(!factorization.factorize(internal::Lower_triangle(n, n, lower.nonZeros(), lower.outerIndexPtr(),
+                                                         lower.innerIndexPtr(), lower.valuePtr())) ||
+       !factorization.solve_add(b, x) || !x.allFinite())
+      throw Seamless_layout_error("the log scale of the layout cannot be fitted");
+    u = x.col(0);
+  }
+  double sum = 0;
+  for(const Equation& q : equations)
+  {
+    const double r = u[q.i] + u[q.j] - q.right_side;
+    sum += r * r;
+  }
+  for(auto v : vertices(tm)) put(log_scale, v, u[int(get(vim, v))]);
+  return equations.empty() ? 0 : std::sqrt(sum / double(equations.size()));
 }
 
 } // namespace Quasiisothermic_layout
