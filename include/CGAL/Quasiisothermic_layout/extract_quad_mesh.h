@@ -5,12 +5,8 @@
 #define CGAL_QUASIISOTHERMIC_LAYOUT_EXTRACT_QUAD_MESH_H
 
 #include <CGAL/Quasiisothermic_layout/internal/constants.h>
-#include <CGAL/Quasiisothermic_layout/internal/quad_extraction/cell_faces.h>
-#include <CGAL/Quasiisothermic_layout/internal/quad_extraction/grid_overlay.h>
-#include <CGAL/Quasiisothermic_layout/internal/quad_extraction/lifting.h>
-#include <CGAL/Quasiisothermic_layout/internal/quad_extraction/panel_border.h>
-#include <CGAL/Quasiisothermic_layout/internal/quad_extraction/seamless_layout.h>
 #include <CGAL/Quasiisothermic_layout/internal/Stopwatch.h>
+#include <CGAL/Quasiisothermic_layout/internal/Union_find.h>
 
 #include <CGAL/Named_function_parameters.h>
 #include <CGAL/boost/graph/Euler_operations.h>
@@ -31,6 +27,31 @@
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
+
+namespace CGAL {
+namespace Quasiisothermic_layout {
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
+/// Thrown by `extract_quad_mesh()` when the layout is not one it can remesh: not seamless
+/// (an edge whose two charts differ by more than a grid symmetry, a non-integer translation,
+/// a cone off the half-integer points), folded or degenerate triangles in the layout, or a
+/// grid cell that the surface does not meet in a disk. The message names the element.
+class Quad_extraction_error : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+} // namespace Quasiisothermic_layout
+} // namespace CGAL
+
+// The steps of the extraction, which throw the error above.
+#include <CGAL/Quasiisothermic_layout/internal/quad_extraction/cell_faces.h>
+#include <CGAL/Quasiisothermic_layout/internal/quad_extraction/consistent_layout.h>
+#include <CGAL/Quasiisothermic_layout/internal/quad_extraction/grid_overlay.h>
+#include <CGAL/Quasiisothermic_layout/internal/quad_extraction/lifting.h>
+#include <CGAL/Quasiisothermic_layout/internal/quad_extraction/panel_border.h>
 
 namespace CGAL {
 namespace Quasiisothermic_layout {
@@ -237,7 +258,7 @@ Layout_mesh make_layout_mesh(const TriangleMesh& tm, HalfedgeUvMap uv,
 /// Rewrites the faces at the border as straight-edged panels (`Border_panels::straight`).
 /// `merged`: the vertex merge of the extraction, extended by the collapses.
 template <class Report>
-void straighten_border_panels(const Layout_mesh& mesh, const Seamless_layout& layout, const Grid_overlay& overlay,
+void straighten_border_panels(const Layout_mesh& mesh, const Consistent_layout& layout, const Grid_overlay& overlay,
                               const Cell_faces& cells, const std::vector<std::array<double, 3>>& point,
                               const std::vector<std::array<double, 3>>& position, const Quad_extraction_options& options,
                               internal::Union_find& merged, std::vector<std::vector<int>>& face_corners,
@@ -387,7 +408,7 @@ extract_quad_mesh(const TriangleMesh& tm, HalfedgeUvMap uv, VertexLogScaleMap lo
   Quad_mesh_extraction_report<vertex_descriptor> report;
   std::vector<vertex_descriptor> vertex_handles;
   const Layout_mesh mesh = make_layout_mesh(tm, uv, vertex_handles);
-  const Seamless_layout layout = make_seamless(mesh, options.seam_tolerance, options.border_snap_tolerance);
+  const Consistent_layout layout = make_consistent_layout(mesh, options.seam_tolerance, options.border_snap_tolerance);
   const Grid_overlay overlay = build_grid_overlay(mesh, layout);
   const Cell_faces cells = extract_cell_faces(mesh, layout, overlay);
   report.seam_edges = layout.seam_edges;

@@ -9,6 +9,8 @@
 // lines' crossings with it and the input's own border vertices), and points where other
 // than two grid segments meet. A grid segment with the same face on both sides (the slit
 // that a grid line through a +pi cone leaves) is not a face boundary and disappears.
+//
+// Included by extract_quad_mesh.h after `Quad_extraction_error`, which it throws.
 
 #ifndef CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_QUAD_EXTRACTION_CELL_FACES_H
 #define CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_QUAD_EXTRACTION_CELL_FACES_H
@@ -40,7 +42,7 @@ struct Cell_faces
   std::size_t number_of_faces() const { return face_begin.size() - 1; }
 };
 
-inline Cell_faces extract_cell_faces(const Layout_mesh& mesh, const Seamless_layout& layout, const Grid_overlay& G)
+inline Cell_faces extract_cell_faces(const Layout_mesh& mesh, const Consistent_layout& layout, const Grid_overlay& G)
 {
   const std::size_t np = G.number_of_pieces(), ns = G.sides.size(), nv = G.number_of_vertices();
   Cell_faces out;

@@ -13,11 +13,13 @@
 // other side through the exact chart transition), or a grid point inside a triangle.
 // Whether a point lies left or right of a grid line is a comparison of a coordinate with
 // an integer, or the sign of an orientation determinant with an integer point.
+//
+// Included by extract_quad_mesh.h after `Quad_extraction_error`, which it throws.
 
 #ifndef CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_QUAD_EXTRACTION_GRID_OVERLAY_H
 #define CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_QUAD_EXTRACTION_GRID_OVERLAY_H
 
-#include <CGAL/Quasiisothermic_layout/internal/quad_extraction/seamless_layout.h>
+#include <CGAL/Quasiisothermic_layout/internal/quad_extraction/consistent_layout.h>
 
 #include <algorithm>
 #include <array>
@@ -129,7 +131,7 @@ inline int sign(double x) { return (x > 0) - (x < 0); }
 } // namespace overlay_detail
 
 /// Cuts every triangle of the seamless layout by the integer grid.
-inline Grid_overlay build_grid_overlay(const Layout_mesh& mesh, const Seamless_layout& layout)
+inline Grid_overlay build_grid_overlay(const Layout_mesh& mesh, const Consistent_layout& layout)
 {
   using namespace overlay_detail;
   const std::size_t nf = mesh.number_of_faces(), ne = mesh.number_of_edges();

@@ -17,7 +17,7 @@
 #ifndef CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_QUAD_EXTRACTION_LIFTING_H
 #define CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_QUAD_EXTRACTION_LIFTING_H
 
-#include <CGAL/Quasiisothermic_layout/internal/quad_extraction/seamless_layout.h>
+#include <CGAL/Quasiisothermic_layout/internal/quad_extraction/consistent_layout.h>
 
 #include <algorithm>
 #include <array>

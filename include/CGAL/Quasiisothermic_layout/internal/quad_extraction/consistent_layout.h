@@ -1,9 +1,9 @@
 // Copyright (c) 2026 The Quasiisothermic_layout authors.
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
-// The seamless layout as the quad extraction sees it: an index-based triangle mesh whose
-// corners carry uv coordinates, the grid symmetry that relates the two charts across
-// every edge, and the cones found from the holonomy around interior vertices.
+// The layout as the quad extraction sees it: an index-based triangle mesh whose corners
+// carry uv coordinates, the grid symmetry that relates the two charts across every edge,
+// and the cones found from the holonomy around interior vertices.
 //
 // The corner coordinates are made exactly consistent before anything is intersected: each
 // vertex gets one reference position, and its corner in every face is the chart transition
@@ -13,9 +13,11 @@
 // transitions are exact in double precision; elsewhere it is the given uv. A cone vertex is
 // placed on the fixed point of its holonomy, which is a half-integer point. After this, the
 // exact predicates answer every question about one edge identically from both of its sides.
+//
+// Included by extract_quad_mesh.h after `Quad_extraction_error`, which it throws.
 
-#ifndef CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_QUAD_EXTRACTION_SEAMLESS_LAYOUT_H
-#define CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_QUAD_EXTRACTION_SEAMLESS_LAYOUT_H
+#ifndef CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_QUAD_EXTRACTION_CONSISTENT_LAYOUT_H
+#define CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_QUAD_EXTRACTION_CONSISTENT_LAYOUT_H
 
 #include <CGAL/Quasiisothermic_layout/internal/constants.h>
 
@@ -26,24 +28,11 @@
 #include <cmath>
 #include <cstdint>
 #include <sstream>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace CGAL {
 namespace Quasiisothermic_layout {
-
-/// \ingroup PkgQuasiisothermicLayoutRef
-///
-/// Thrown by `extract_quad_mesh()` when the layout is not one it can remesh: not seamless
-/// (an edge whose two charts differ by more than a grid symmetry, a non-integer translation,
-/// a cone off the half-integer points), folded or degenerate triangles in the layout, or a
-/// grid cell that the surface does not meet in a disk. The message names the element.
-class Quad_extraction_error : public std::runtime_error
-{
-public:
-  using std::runtime_error::runtime_error;
-};
 
 namespace internal {
 namespace quad_extraction {
@@ -182,8 +171,9 @@ struct Cone_vertex
   double angle_sum = 0;           ///< sum of the layout's triangle angles at the vertex
 };
 
-/// The layout after it was made exactly consistent.
-struct Seamless_layout
+/// The layout made exactly consistent on the grid: its corners, the chart transitions
+/// across its edges and its cone vertices.
+struct Consistent_layout
 {
   std::vector<std::array<Uv, 3>> corner_uv;  // exact, consistent across every edge
   std::vector<Uv> vertex_uv;                 // the reference position of each vertex
@@ -199,10 +189,10 @@ struct Seamless_layout
 /// coordinate is within `border_snap` of an integer is put on that grid line, unless that
 /// would fold a triangle: a border that runs along a grid line up to round-off (a border
 /// that is a curvature line) would otherwise zigzag across it and leave slivers.
-inline Seamless_layout make_seamless(const Layout_mesh& mesh, double tolerance, double border_snap = 0)
+inline Consistent_layout make_consistent_layout(const Layout_mesh& mesh, double tolerance, double border_snap = 0)
 {
   const std::size_t nf = mesh.number_of_faces(), ne = mesh.number_of_edges();
-  Seamless_layout out;
+  Consistent_layout out;
   out.edge_transition.resize(ne);
 
   double extent = 1;
@@ -435,4 +425,4 @@ inline Seamless_layout make_seamless(const Layout_mesh& mesh, double tolerance, 
 } // namespace Quasiisothermic_layout
 } // namespace CGAL
 
-#endif // CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_QUAD_EXTRACTION_SEAMLESS_LAYOUT_H
+#endif // CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_QUAD_EXTRACTION_CONSISTENT_LAYOUT_H
