@@ -9,7 +9,6 @@
 
 #include "reference_surfaces.h"
 
-#include "../../src/qiso/stage_cones.h"
 
 #include <CGAL/Quasiisothermic_layout/Quasiisothermic_parameterization.h>
 #include <CGAL/Quasiisothermic_layout/boundary_angles.h>
@@ -18,6 +17,8 @@
 #include <CGAL/Quasiisothermic_layout/cut_graph.h>
 #include <CGAL/Quasiisothermic_layout/detect_curvature_line_cones.h>
 #include <CGAL/Quasiisothermic_layout/modulus.h>
+#include <CGAL/Quasiisothermic_layout/Quasiisothermic_mesh_layout.h>
+#include <CGAL/Quasiisothermic_layout/interpolate_principal_curvatures.h>
 #include <CGAL/Quasiisothermic_layout/place_cones_at_umbilics.h>
 #include <CGAL/Quasiisothermic_layout/principal_curvatures.h>
 #include <CGAL/Quasiisothermic_layout/seamless_layout.h>
@@ -596,18 +597,24 @@ namespace {
 
 using Halfedge_uv = Mesh::Property_map<Mesh::Halfedge_index, Kernel::Point_2>;
 
-Vec2 corner(const Halfedge_uv& uv, Mesh::Halfedge_index h) { return {uv[h].x(), uv[h].y()}; }
+template <class HalfedgeUvMap>
+Vec2 corner(const HalfedgeUvMap& uv, Mesh::Halfedge_index h)
+{
+  const Kernel::Point_2 p = get(uv, h);
+  return {p.x(), p.y()};
+}
 
 /// Checks, from the corner coordinates alone, that across every cut edge the two sides
 /// differ by a rotation by a multiple of pi/2 and an integer translation; returns the largest
 /// deviation and the quarter turns seen.
-double largest_transition_defect(const Mesh& mesh, const Halfedge_uv& uv,
-                                 const Mesh::Property_map<edge_descriptor, bool>& seam, std::set<int>* turns = nullptr)
+template <class HalfedgeUvMap, class EdgeSeamMap>
+double largest_transition_defect(const Mesh& mesh, const HalfedgeUvMap& uv, const EdgeSeamMap& seam,
+                                 std::set<int>* turns = nullptr)
 {
   double worst = 0;
   for(edge_descriptor e : mesh.edges())
   {
-    if(!seam[e] || mesh.is_border(e)) continue;
+    if(!get(seam, e) || mesh.is_border(e)) continue;
     const auto h = mesh.halfedge(e), o = mesh.opposite(h);
     // Side 1: face(h) with corners prev(h) (source) and h (target); side 2: o and prev(o).
     const Vec2 a1 = corner(uv, mesh.prev(h)), b1 = corner(uv, h), a2 = corner(uv, o), b2 = corner(uv, mesh.prev(o));
@@ -652,9 +659,9 @@ Layout_result seamless_layout(Field_mesh& m, Halfedge_uv& uv, Mesh::Property_map
   r.cones = found.cones;
   if(!at_vertices)
   {
-    const std::size_t old_edges = m.mesh.number_of_edges();
     const auto placed = QL::place_cones_at_umbilics(m.mesh, r.cones, found.umbilics);
-    qiso::internal::interpolate_curvature_to_inserted_vertices(m.mesh, placed.inserted, old_edges);
+    QL::interpolate_principal_curvatures(placed.inserted, m.kmax, m.kmin, m.dmax, m.dmin);
+    m.update_alpha();
   }
   auto log_scale = m.mesh.add_property_map<vertex_descriptor, double>("v:log_scale", 0).first;
   QL::Parameterization_options options;
@@ -889,48 +896,38 @@ TEST(SeamlessLayout, AlreadySeamlessLayoutsStayAndMismatchedCutsAreRefused)
   for(auto h : m.mesh.halfedges()) EXPECT_EQ(uv[h], kept[i++]);
 }
 
-namespace {
-
-/// The number after "key": in a dumped Json.
-double json_number(const std::string& text, const std::string& key)
+TEST(SeamlessLayout, PipelineLayoutStage)
 {
-  const std::string pattern = "\"" + key + "\":";
-  const std::size_t at = text.find(pattern);
-  if(at == std::string::npos) throw std::runtime_error("no '" + key + "' in the report");
-  return std::strtod(text.c_str() + at + pattern.size(), nullptr);
-}
-
-} // namespace
-
-TEST(SeamlessLayout, PipelineStepsForTheLayoutStage)
-{
-  // What the layout stage does with --cones auto, on the maps the curvature stage leaves.
+  // What the pipeline's layout stage does on the paraboloid (two lemons): two cones with the
+  // total the boundary angles ask for, a seamless layout, and log scale factors that
+  // describe it.
   const Reference_mesh ref = make_reference_mesh("paraboloid", 2000);
-  qiso::Pipeline p;
-  Field_mesh m(ref);
-  p.input.mesh = m.mesh;
-  Mesh& mesh = p.input.mesh;
-  const qiso::Detected_cones d = qiso::detect_cones_for_pipeline(p);
-  const std::string detection = d.report.dump();
-  ASSERT_EQ(d.cones.size(), 2u);
-  EXPECT_EQ(json_number(detection, "required_curvature_over_pi"), 2);
-  EXPECT_EQ(json_number(detection, "total_curvature_over_pi"), 2);
-  EXPECT_LE(std::abs(json_number(detection, "gauss_bonnet_residual")), 1e-9);
+  Mesh mesh;
+  copy_to_polygon_mesh(ref, mesh);
+  QL::Quasiisothermic_layout_options options;
+  options.last_stage = QL::Pipeline_stage::layout;
+  QL::Quasiisothermic_mesh_layout<Mesh> layout(mesh);
+  const auto& report = layout.compute(options);
+  ASSERT_TRUE(report.cone_detection);
+  const auto& detection = *report.cone_detection;
+  ASSERT_EQ(report.cones.size(), 2u);
+  EXPECT_EQ(detection.detection.required_curvature_over_pi, 2);
+  EXPECT_EQ(QL::total_curvature_over_pi(report.cones), 2);
+  EXPECT_LE(std::abs(detection.gauss_bonnet_residual), 1e-9);
+  EXPECT_EQ(detection.placement.inserted.size() + detection.placement.moved_to_corner + detection.placement.kept, 2u);
 
-  auto uv = mesh.add_property_map<Mesh::Halfedge_index, Kernel::Point_2>("h:uv").first;
-  auto log_scale = mesh.add_property_map<vertex_descriptor, double>("v:log_scale", 0).first;
-  auto seam = mesh.add_property_map<edge_descriptor, bool>("e:seam", false).first;
-  const auto alpha = mesh.property_map<edge_descriptor, double>("e:alpha").first;
-  QL::Quasiisothermic_parameterization<Mesh>().parameterize(mesh, alpha, d.cones, uv, log_scale, seam);
-  p.cones = d.cones;
-  const std::string seamless = qiso::make_layout_seamless(p).dump();
-  EXPECT_LE(json_number(seamless, "max_seam_defect"), 1e-6);
-  EXPECT_GT(json_number(seamless, "max_seam_defect_before"), 1e-3);
-  EXPECT_EQ(json_number(seamless, "flipped_triangles"), 0);
-  EXPECT_LE(json_number(seamless, "max_boundary_direction_change"), 1e-8);
-  EXPECT_LE(json_number(seamless, "log_scale_refit_rms"), 0.01);
+  ASSERT_TRUE(report.seamless);
+  const QL::Seamless_layout_report& s = *report.seamless;
+  EXPECT_LE(s.max_seam_defect, 1e-6);
+  EXPECT_GT(s.max_seam_defect_before, 1e-3);
+  EXPECT_EQ(s.flipped_triangles, 0u);
+  EXPECT_LE(s.max_boundary_direction_change, 1e-8);
+  EXPECT_LE(report.log_scale_refit_rms, 0.01);
+  const auto uv = layout.uv();
+  const auto seam = layout.seams();
   EXPECT_LE(largest_transition_defect(mesh, uv, seam), 1e-6);
   // The refitted log scale describes the corrected layout: |uv edge| = exp((u_i+u_j)/2) l_ij.
+  const auto log_scale = layout.log_scale();
   double worst = 0;
   for(edge_descriptor e : mesh.edges())
   {
@@ -938,15 +935,11 @@ TEST(SeamlessLayout, PipelineStepsForTheLayoutStage)
     if(mesh.is_border(h)) h = mesh.opposite(h);
     const double flat = (corner(uv, h) - corner(uv, mesh.prev(h))).norm();
     const double surface = std::sqrt(CGAL::squared_distance(mesh.point(mesh.source(h)), mesh.point(mesh.target(h))));
-    worst = std::max(worst, std::abs(std::log(flat / surface) - 0.5 * (log_scale[mesh.source(h)] + log_scale[mesh.target(h)])));
+    worst = std::max(worst, std::abs(std::log(flat / surface) -
+                                     0.5 * (get(log_scale, mesh.source(h)) + get(log_scale, mesh.target(h)))));
   }
   EXPECT_LE(worst, 0.02);
-  std::cout << "log scale: largest edge misfit " << worst << ", rms " << json_number(seamless, "log_scale_refit_rms") << '\n';
-
-  // Without the curvature maps the detection says what it misses.
-  qiso::Pipeline empty;
-  copy_to_polygon_mesh(ref, empty.input.mesh);
-  EXPECT_THROW(qiso::detect_cones_for_pipeline(empty), std::runtime_error);
+  std::cout << "log scale: largest edge misfit " << worst << ", rms " << report.log_scale_refit_rms << '\n';
 }
 
 TEST(SeamlessLayout, ConeOnAnotherConesCutAndGreedyRounding)

@@ -8,13 +8,14 @@
 // reference surfaces against their exact isothermic coordinates (fed the exact principal
 // directions, and the default estimator's), under refinement, rigid motion, scaling and
 // re-indexing; cones and Gauss-Bonnet on the quadrics; the cut graph; the projective
-// interpolation weights; and the qiso layout stage end to end.
+// interpolation weights; and the pipeline's layout stage, with qiso's files of it.
 
 #include "reference_surfaces.h"
 
-#include "../../src/qiso/stage_layout.h"
+#include "../../src/qiso/cone_file.h"
 
 #include <CGAL/Quasiisothermic_layout/Discrete_conformal_map_solver.h>
+#include <CGAL/Quasiisothermic_layout/Quasiisothermic_mesh_layout.h>
 #include <CGAL/Quasiisothermic_layout/Quasiisothermic_parameterization.h>
 #include <CGAL/Quasiisothermic_layout/boundary_angles.h>
 #include <CGAL/Quasiisothermic_layout/curvature_line_angles.h>
@@ -1205,46 +1206,37 @@ TEST(Parameterization, GridSpacingRule)
 }
 
 // ---------------------------------------------------------------------------------------
-// The qiso layout stage.
+// The layout stage of the pipeline (Quasiisothermic_mesh_layout), and qiso's files of it.
 
 namespace {
 
-struct Stage_run
-{
-  qiso::Pipeline p;
-  fs::path directory;
-};
+using Layout = QL::Quasiisothermic_mesh_layout<Mesh>;
 
-// A pipeline on a reference mesh written as OFF, with exact alpha as "e:alpha".
-std::unique_ptr<Stage_run> stage_pipeline(const std::string& name, const std::string& cones, const fs::path& dir)
+// The reference mesh with its exact principal directions given to the pipeline.
+struct Exact_layout
 {
-  auto run = std::make_unique<Stage_run>();
-  const Reference_mesh& ref = reference(name, 3000);
-  const fs::path off = dir / (name + ".off");
-  Reference_surfaces::write_off(ref, off.string());
-  run->p.input = qiso::read_input_mesh(off.string());
-  run->p.options.cones = cones;
-  run->p.options.quiet = true;
-  run->p.progress = qiso::Progress(true);
-  qiso::Mesh& m = run->p.input.mesh;
-  // What the curvature stage hands on, from the exact frames.
-  auto dmax = m.add_property_map<qiso::Mesh::Vertex_index, Kernel::Vector_3>("v:dmax").first;
-  auto dmin = m.add_property_map<qiso::Mesh::Vertex_index, Kernel::Vector_3>("v:dmin").first;
-  auto kmax = m.add_property_map<qiso::Mesh::Vertex_index, double>("v:kmax").first;
-  auto kmin = m.add_property_map<qiso::Mesh::Vertex_index, double>("v:kmin").first;
-  for(auto v : m.vertices())
+  Mesh mesh;
+  std::unique_ptr<Layout> layout;
+
+  explicit Exact_layout(const Reference_mesh& ref)
   {
-    const Vec3 d = ref.frames[v].dmax, e = ref.frames[v].dmin;
-    dmax[v] = Kernel::Vector_3(d.x(), d.y(), d.z());
-    dmin[v] = Kernel::Vector_3(e.x(), e.y(), e.z());
-    kmax[v] = ref.frames[v].kmax;
-    kmin[v] = ref.frames[v].kmin;
+    Reference_surfaces::copy_to_polygon_mesh(ref, mesh);
+    auto dmax = mesh.add_property_map<vertex_descriptor, Kernel::Vector_3>("v:exact_dmax").first;
+    auto dmin = mesh.add_property_map<vertex_descriptor, Kernel::Vector_3>("v:exact_dmin").first;
+    auto kmax = mesh.add_property_map<vertex_descriptor, double>("v:exact_kmax").first;
+    auto kmin = mesh.add_property_map<vertex_descriptor, double>("v:exact_kmin").first;
+    for(auto v : mesh.vertices())
+    {
+      const Vec3 d = ref.frames[v].dmax, e = ref.frames[v].dmin;
+      dmax[v] = Kernel::Vector_3(d.x(), d.y(), d.z());
+      dmin[v] = Kernel::Vector_3(e.x(), e.y(), e.z());
+      kmax[v] = ref.frames[v].kmax;
+      kmin[v] = ref.frames[v].kmin;
+    }
+    layout = std::make_unique<Layout>(mesh);
+    layout->set_principal_curvatures(kmax, kmin, dmax, dmin);
   }
-  auto alpha = m.add_property_map<qiso::Mesh::Edge_index, double>("e:alpha").first;
-  QL::compute_curvature_line_angles(m, dmax, alpha);
-  run->directory = dir / "out";
-  return run;
-}
+};
 
 std::string write_text(const fs::path& path, const std::string& text)
 {
@@ -1252,34 +1244,50 @@ std::string write_text(const fs::path& path, const std::string& text)
   return path.string();
 }
 
+std::string slurp_file(const fs::path& path)
+{
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 } // namespace
 
-TEST(LayoutStage, WritesLayoutObjThatReproducesTheCornerCoordinates)
+TEST(LayoutStage, QisoWritesTheLibraryLayoutWithItsOptions)
 {
+  // qiso with a cone file, a quad count and --stage layout writes the layout that the
+  // pipeline computes with the same options: layout.obj (v in vertex order, one vt per
+  // corner, f v/vt) holds its corners, cones.txt its cones, report.json its sections.
   const fs::path dir = fresh_directory("stage");
   const Reference_mesh& ref = reference("paraboloid", 3000);
+  const fs::path off = dir / "paraboloid.off";
+  Reference_surfaces::write_off(ref, off.string());
+  Mesh mesh;
+  Reference_surfaces::copy_to_polygon_mesh(ref, mesh);
+  const std::vector<Cone> cones = cones_at_umbilics(ref, mesh);
   std::ostringstream cone_text;
-  {
-    Mesh tmp;
-    Reference_surfaces::copy_to_polygon_mesh(ref, tmp);
-    cone_text << "# two lemons\n";
-    for(const Cone& c : cones_at_umbilics(ref, tmp)) cone_text << std::size_t(c.vertex) << ' ' << c.curvature_over_pi << '\n';
-  }
-  auto run = stage_pipeline("paraboloid", write_text(dir / "cones.txt", cone_text.str()), dir);
-  run->p.options.quads = 400;
-  {
-    qiso::Output_files out(run->directory);
-    qiso::run_layout_stage(run->p, out);
-    out.commit();
-  }
-  const qiso::Mesh& m = run->p.input.mesh;
-  const auto uv = m.property_map<qiso::Mesh::Halfedge_index, Kernel::Point_2>("h:uv").first;
-  ASSERT_TRUE((m.property_map<qiso::Mesh::Vertex_index, double>("v:log_scale").second));
-  const auto seam = m.property_map<qiso::Mesh::Edge_index, bool>("e:seam").first;
-  EXPECT_EQ(run->p.cones.size(), 2u);
+  cone_text << "# two lemons\n";
+  for(const Cone& c : cones) cone_text << std::size_t(c.vertex) << ' ' << c.curvature_over_pi << '\n';
+  const std::string cone_file = write_text(dir / "cones.txt", cone_text.str());
+  const fs::path out = dir / "out";
+  const std::string command = std::string(QISO_EXECUTABLE) + " '" + off.string() + "' --stage layout --quads 400 --cones '" +
+                              cone_file + "' --quiet -o '" + out.string() + "'";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
 
-  // layout.obj: v in vertex order, one vt per corner, f v/vt.
-  std::ifstream in(run->directory / "layout.obj");
+  Layout layout(mesh);
+  layout.set_cones(cones);
+  QL::Quasiisothermic_layout_options options;
+  options.last_stage = QL::Pipeline_stage::layout;
+  options.cones = QL::Cone_choice::given;
+  options.grid.cells = 400;
+  const auto& report = layout.compute(options);
+  EXPECT_EQ(report.cones.size(), 2u);
+  EXPECT_FALSE(report.cone_detection);
+  EXPECT_EQ(report.stages_run.back(), QL::Pipeline_stage::layout);
+  EXPECT_NEAR(report.parameterization.parameter_area, 400, 40);
+
+  std::ifstream in(out / "layout.obj");
   ASSERT_TRUE(in);
   std::vector<Kernel::Point_3> v;
   std::vector<Kernel::Point_2> vt;
@@ -1319,62 +1327,60 @@ TEST(LayoutStage, WritesLayoutObjThatReproducesTheCornerCoordinates)
     else
       EXPECT_TRUE(key.empty() || key[0] == '#') << line;
   }
-  ASSERT_EQ(v.size(), m.number_of_vertices());
-  ASSERT_EQ(vt.size(), 3 * m.number_of_faces());
-  ASSERT_EQ(f.size(), m.number_of_faces());
-  for(auto x : m.vertices()) EXPECT_EQ(v[x], m.point(x));
+  ASSERT_EQ(v.size(), mesh.number_of_vertices());
+  ASSERT_EQ(vt.size(), 3 * mesh.number_of_faces());
+  ASSERT_EQ(f.size(), mesh.number_of_faces());
+  for(auto x : mesh.vertices()) EXPECT_EQ(v[x], mesh.point(x));
   std::size_t k = 0;
   double worst = 0;
-  for(auto face : m.faces())
+  for(auto face : mesh.faces())
   {
     int c = 0;
-    for(auto h : CGAL::halfedges_around_face(m.halfedge(face), m))
+    for(auto h : CGAL::halfedges_around_face(mesh.halfedge(face), mesh))
     {
-      EXPECT_EQ(f[k][c].first, std::size_t(m.target(h)) + 1);
-      worst = std::max(worst, std::sqrt(CGAL::squared_distance(vt.at(f[k][c].second - 1), uv[h])));
+      EXPECT_EQ(f[k][c].first, std::size_t(mesh.target(h)) + 1);
+      worst = std::max(worst, std::sqrt(CGAL::squared_distance(vt.at(f[k][c].second - 1), get(layout.uv(), h))));
       ++c;
     }
     ++k;
   }
   EXPECT_LT(worst, 1e-12);
 
-  // cones.txt lists the cones; the report has its sections.
-  std::ifstream cones_file(run->directory / "cones.txt");
-  std::size_t a, b;
-  int ka, kb;
-  ASSERT_TRUE(bool(cones_file >> a >> ka >> b >> kb));
-  EXPECT_EQ(ka + kb, 2);
-  const qiso::Json& report = run->p.report;
-  for(const char* section : {"boundary", "cones", "conformal", "layout", "modulus"})
-    EXPECT_NE(report.find(section), nullptr) << section;
-  std::ostringstream dumped;
-  report.write(dumped);
-  for(const char* key : {"\"gauss_bonnet_residual\"", "\"required_cone_curvature_over_pi\": 2", "\"iterations\"",
-                         "\"max_angle_error\"", "\"factorizations\"", "\"seconds\"", "\"solver\"", "\"mean\"", "\"std\"",
-                         "\"edges\"", "\"boundary_edges\"", "\"theta_min\""})
-    EXPECT_NE(dumped.str().find(key), std::string::npos) << key;
-  // About the requested number of cells.
-  std::size_t seams = 0;
-  for(auto e : m.edges()) seams += seam[e] ? 1 : 0;
-  EXPECT_GT(seams, 0u);
-  std::cout << dumped.str().substr(0, 3000) << '\n';
+  // cones.txt lists the cones in the file's order; the report has the layout's sections.
+  std::ifstream cones_file(out / "cones.txt");
+  for(const Cone& c : report.cones)
+  {
+    std::size_t vertex;
+    int curvature;
+    ASSERT_TRUE(bool(cones_file >> vertex >> curvature));
+    EXPECT_EQ(vertex, std::size_t(c.vertex));
+    EXPECT_EQ(curvature, c.curvature_over_pi);
+  }
+  const std::string json = slurp_file(out / "report.json");
+  for(const std::string& key : std::vector<std::string>{"\"boundary\"", "\"cones\"", "\"conformal\"", "\"layout\"",
+                                                       "\"modulus\"", "\"seamless\"", "\"required_cone_curvature_over_pi\": 2",
+                                                       "\"source\": \"" + cone_file + "\"", "\"theta_min\""})
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+  EXPECT_EQ(json.find("\"remesh\""), std::string::npos) << "the remesh stage did not run";
 }
 
 TEST(LayoutStage, AutoConesFindTheUmbilicsAndMakeTheLayoutSeamless)
 {
   // The paraboloid z = 2x^2 + y^2 has two umbilics, lemons of index +1/2: two +pi cones.
-  const fs::path dir = fresh_directory("auto");
   const Reference_mesh& ref = reference("paraboloid", 3000);
-  auto run = stage_pipeline("paraboloid", "auto", dir);
-  qiso::Output_files out(run->directory);
-  qiso::run_layout_stage(run->p, out);
-  ASSERT_EQ(run->p.cones.size(), 2u);
+  Exact_layout run(ref);
+  QL::Quasiisothermic_layout_options options;
+  options.last_stage = QL::Pipeline_stage::layout;
+  const auto& report = run.layout->compute(options);
+  EXPECT_TRUE(report.given_curvatures);
+  ASSERT_EQ(report.cones.size(), 2u);
+  ASSERT_TRUE(report.cone_detection);
   double mean_edge = 0;
-  const qiso::Mesh& m = run->p.input.mesh;
+  const Mesh& m = run.mesh;
   for(auto e : m.edges()) mean_edge += std::sqrt(CGAL::squared_distance(m.point(m.source(m.halfedge(e))),
                                                                          m.point(m.target(m.halfedge(e)))));
   mean_edge /= double(m.number_of_edges());
-  for(const auto& c : run->p.cones)
+  for(const auto& c : report.cones)
   {
     EXPECT_EQ(c.curvature_over_pi, 1);
     double nearest = std::numeric_limits<double>::infinity();
@@ -1384,12 +1390,9 @@ TEST(LayoutStage, AutoConesFindTheUmbilicsAndMakeTheLayoutSeamless)
       nearest = std::min(nearest, (Eigen::Vector3d(q.x(), q.y(), q.z()) - u.position).norm());
     EXPECT_LT(nearest, 3 * mean_edge);
   }
-  qiso::Json& report = run->p.report;
-  EXPECT_LT(report["seamless"]["max_seam_defect"].number(), 1e-9);
-  EXPECT_LT(report["modulus"]["mean"].number(), 0.05);
-  std::ostringstream dumped;
-  run->p.report.write(dumped);
-  EXPECT_NE(dumped.str().find("\"source\": \"auto\""), std::string::npos);
+  ASSERT_TRUE(report.seamless);
+  EXPECT_LT(report.seamless->max_seam_defect, 1e-9);
+  EXPECT_LT(report.modulus.mean, 0.05);
 }
 
 TEST(LayoutStage, BadConeFilesAreRefusedAndWriteNothing)
@@ -1415,31 +1418,30 @@ TEST(LayoutStage, BadConeFilesAreRefusedAndWriteNothing)
   };
   const fs::path off = dir / "paraboloid.off";
   Reference_surfaces::write_off(ref, off.string());
+  const qiso::Input_mesh input = qiso::read_input_mesh(off.string());
   int index = 0;
   for(const auto& [text, expected] : cases)
   {
     const std::string file = write_text(dir / ("cones" + std::to_string(index++) + ".txt"), text);
-    // In process: the stage throws, the staged output is discarded.
-    auto run = stage_pipeline("paraboloid", file, dir);
+    // In process: qiso's reader refuses the malformed files; the pipeline refuses cones that
+    // contradict Gauss-Bonnet, before any layout.
+    try
     {
-      qiso::Output_files out(run->directory);
-      try
-      {
-        qiso::run_layout_stage(run->p, out);
-        ADD_FAILURE() << "no error for " << text;
-      }
-      catch(const std::exception& e)
-      {
-        EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
-      }
-      EXPECT_FALSE((run->p.input.mesh.property_map<qiso::Mesh::Halfedge_index, Kernel::Point_2>("h:uv").second));
+      const std::vector<Cone> cones = qiso::read_cone_file(file, input);
+      Exact_layout run(ref);
+      run.layout->set_cones(cones);
+      QL::Quasiisothermic_layout_options options;
+      options.last_stage = QL::Pipeline_stage::layout;
+      options.cones = QL::Cone_choice::given;
+      run.layout->compute(options);
+      ADD_FAILURE() << "no error for " << text;
     }
-    EXPECT_FALSE(fs::exists(run->directory));
+    catch(const std::exception& e)
+    {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
 
-    // Through the qiso executable: exit 1, one error line, no output directory. The
-    // Gauss-Bonnet cases need the curvature stage, which may not be in this build; the
-    // file checks come before it.
-    if(expected == "Gauss-Bonnet fails") continue;
+    // Through the qiso executable: exit 1, one error line, no output directory.
     const fs::path outdir = dir / ("cli" + std::to_string(index));
     const std::string command = std::string(QISO_EXECUTABLE) + " '" + off.string() + "' --stage layout --quiet --cones '" +
                                 file + "' -o '" + outdir.string() + "' 2>&1";

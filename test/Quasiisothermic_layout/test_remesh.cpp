@@ -19,9 +19,8 @@
 
 #include "reference_surfaces.h"
 
-#include "../../src/qiso/stage_layout.h"
-#include "../../src/qiso/stage_remesh.h"
 
+#include <CGAL/Quasiisothermic_layout/Quasiisothermic_mesh_layout.h>
 #include <CGAL/Quasiisothermic_layout/Quasiisothermic_parameterization.h>
 #include <CGAL/Quasiisothermic_layout/Sparse_cholesky_solver_traits.h>
 #include <CGAL/Quasiisothermic_layout/curvature_line_angles.h>
@@ -1497,46 +1496,22 @@ Pipeline_figures check_pipeline_quads(const Mesh& q, const Mesh& input, const Re
 
 TEST(QuadExtraction, QuadricsAndRoofThroughThePipelineWithCones)
 {
-  // The layout stage of qiso with the exact principal directions, at the default spacing,
-  // then the remesh stage: the criteria of the quad mesh on surfaces with umbilics. The
-  // cones are the ones qiso finds (two lemons on the quadrics; two lemons and two stars on
-  // the roof), or the vertices nearest to the exact umbilics.
-  const std::filesystem::path dir =
-    std::filesystem::temp_directory_path() / ("qiso_test_remesh_quadrics_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  // The pipeline with the exact principal directions, at the default spacing, up to the
+  // remesh stage: the criteria of the quad mesh on surfaces with umbilics. The cones are the
+  // ones the pipeline finds (two lemons on the quadrics; two lemons and two stars on the
+  // roof), or the vertices nearest to the exact umbilics.
   for(const std::string name : {"paraboloid", "ellipsoid", "roof"})
   {
     const Reference_surfaces::Surface S = Reference_surfaces::make_surface(name);
     const Reference_surfaces::Reference_mesh ref = Reference_surfaces::make_reference_mesh(S, 3000);
-    const std::string off = (dir / (name + ".off")).string();
-    Reference_surfaces::write_off(ref, off);
-    const std::string umbilic_cones = (dir / (name + "_cones.txt")).string();
+    for(const bool cones_at_umbilics : {false, true})
     {
-      std::ofstream os(umbilic_cones);
-      for(const auto& u : ref.umbilics)
-      {
-        std::size_t best = 0;
-        for(std::size_t i = 0; i < ref.parameters.size(); ++i)
-          if((ref.parameters[i] - u.st).norm() < (ref.parameters[best] - u.st).norm()) best = i;
-        os << best << ' ' << u.twice_index << '\n';
-      }
-    }
-    for(const std::string cones : {std::string("auto"), umbilic_cones})
-    {
-      SCOPED_TRACE(name + (cones == "auto" ? " with the cones qiso finds" : " with cones at the exact umbilics"));
-      qiso::Pipeline p;
-      p.input = qiso::read_input_mesh(off);
-      p.options.cones = cones;
-      p.options.quiet = true;
-      p.progress = qiso::Progress(true);
-      p.mean_edge_length = ref.mean_edge_length();
-      p.bbox_diagonal = ref.bbox_diagonal();
-      Mesh& m = p.input.mesh;
-      ASSERT_EQ(m.number_of_vertices(), ref.points.size());
-      auto dmax = m.add_property_map<vertex_descriptor, K::Vector_3>("v:dmax").first;
-      auto dmin = m.add_property_map<vertex_descriptor, K::Vector_3>("v:dmin").first;
-      auto kmax = m.add_property_map<vertex_descriptor, double>("v:kmax").first;
-      auto kmin = m.add_property_map<vertex_descriptor, double>("v:kmin").first;
+      SCOPED_TRACE(name + (cones_at_umbilics ? " with cones at the exact umbilics" : " with the cones the pipeline finds"));
+      Mesh m = to_mesh(ref);
+      auto dmax = m.add_property_map<vertex_descriptor, K::Vector_3>("v:exact_dmax").first;
+      auto dmin = m.add_property_map<vertex_descriptor, K::Vector_3>("v:exact_dmin").first;
+      auto kmax = m.add_property_map<vertex_descriptor, double>("v:exact_kmax").first;
+      auto kmin = m.add_property_map<vertex_descriptor, double>("v:exact_kmin").first;
       for(vertex_descriptor v : m.vertices())
       {
         const auto& fr = ref.frames[std::size_t(v)];
@@ -1545,42 +1520,51 @@ TEST(QuadExtraction, QuadricsAndRoofThroughThePipelineWithCones)
         kmax[v] = fr.kmax;
         kmin[v] = fr.kmin;
       }
-      auto alpha = m.add_property_map<Mesh::Edge_index, double>("e:alpha").first;
-      QL::compute_curvature_line_angles(m, dmax, alpha);
+      QL::Quasiisothermic_mesh_layout<Mesh> layout(m);
+      layout.set_principal_curvatures(kmax, kmin, dmax, dmin);
+      QL::Quasiisothermic_layout_options options;
+      options.last_stage = QL::Pipeline_stage::remesh;
+      if(cones_at_umbilics)
       {
-        qiso::Output_files out(dir / (name + "_out"));
-        qiso::run_layout_stage(p, out);
-        qiso::run_remesh_stage(p, out);
-        out.commit();
+        options.cones = QL::Cone_choice::given;
+        std::vector<QL::Cone<vertex_descriptor>> cones;
+        for(const auto& u : ref.umbilics)
+        {
+          std::size_t best = 0;
+          for(std::size_t i = 0; i < ref.parameters.size(); ++i)
+            if((ref.parameters[i] - u.st).norm() < (ref.parameters[best] - u.st).norm()) best = i;
+          cones.push_back({vertex_descriptor(Mesh::size_type(best)), u.twice_index});
+        }
+        layout.set_cones(cones);
       }
+      const auto& report = layout.compute(options);
       std::vector<Vec3> cone_points;
-      for(const auto& c : p.cones) cone_points.push_back(xyz(m.point(c.vertex)));
-      EXPECT_EQ(p.cones.size(), name == "roof" ? 4u : 2u);
+      for(const auto& c : layout.cones()) cone_points.push_back(xyz(m.point(c.vertex)));
+      EXPECT_EQ(layout.cones().size(), name == "roof" ? 4u : 2u);
       // Placing a cone at an umbilic may insert a vertex into `m`; the same surface with the
       // vertices of `ref` is what the figures are taken on.
       const Mesh reference_mesh = to_mesh(ref);
-      const Pipeline_figures f = check_pipeline_quads(p.quads, reference_mesh, ref, S, cone_points);
-      const double modulus = p.report["modulus"]["mean"].number() * 180 / pi;
+      const Pipeline_figures f = check_pipeline_quads(layout.quad_mesh(), reference_mesh, ref, S, cone_points);
+      const double modulus = report.modulus.mean * 180 / pi;
       EXPECT_GE(f.faces, 300u);
       EXPECT_LE(f.faces, 5000u);
       EXPECT_GE(f.quad_fraction, 0.85);
       EXPECT_EQ(f.far_from_cones, 0u);
-      EXPECT_LE(f.interior_non_quads, 3 * p.cones.size());
+      EXPECT_LE(f.interior_non_quads, 3 * layout.cones().size());
       EXPECT_LE(f.distance, 1e-6);
       // The quadrics meet the 6 degree target. The roof does not (7.5 degrees, 6.4 away from
       // the cones): its layout's modulus is 4.7 degrees per input edge with these cones, and
       // the grid lines cannot follow the curvature lines better than the layout does; the
       // bound guards what is reached.
       EXPECT_LE(f.mean_deviation, name == "roof" ? 8.0 : 6.0);
-      std::cout << "[ figures  ] " << name << " (exact directions, " << (cones == "auto" ? "found" : "umbilic") << " cones "
-                << p.cones.size() << ", default spacing): " << f.faces << " faces, " << 100 * f.quad_fraction << "% quads, "
+      std::cout << "[ figures  ] " << name << " (exact directions, " << (cones_at_umbilics ? "umbilic" : "found")
+                << " cones " << layout.cones().size() << ", default spacing): " << f.faces << " faces, " << 100 * f.quad_fraction << "% quads, "
                 << f.interior_non_quads << " interior non-quads, distance/diagonal " << f.distance
                 << ", principal deviation mean " << f.mean_deviation << " max " << f.max_deviation
                 << " deg, mean farther than two edges from the cones " << f.mean_deviation_away_from_cones
                 << " deg (layout modulus mean " << modulus << " deg), min edge/mean " << f.min_edge << '\n';
     }
   }
-  std::filesystem::remove_all(dir);
 }
 
 TEST(QuadExtraction, BundledMeshesThroughQisoWithEstimatedDirections)
@@ -1715,61 +1699,6 @@ TEST(QuadExtraction, ProjectiveLiftingPreservesCircumcircles)
 // The remesh stage of qiso.
 // ---------------------------------------------------------------------------------------
 
-TEST(QuadExtraction, RemeshStageWritesQuadsAndReport)
-{
-  const Reference_surfaces::Surface S = Reference_surfaces::make_surface("enneper");
-  const Reference_surfaces::Reference_mesh ref = Reference_surfaces::make_reference_mesh(S, 2000);
-  qiso::Pipeline p;
-  Reference_surfaces::copy_to_polygon_mesh(ref, p.input.mesh);
-  p.mean_edge_length = ref.mean_edge_length();
-  p.bbox_diagonal = ref.bbox_diagonal();
-  const double k = std::sqrt(1000 / parameter_area(ref));
-  isothermic_layout(p.input.mesh, ref, S, k, Vec2(0.25, 0.75));
-  auto seam = p.input.mesh.add_property_map<Mesh::Edge_index, bool>("e:seam", false).first;
-  (void)seam;
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("qiso_test_remesh_" + std::to_string(::getpid()));
-  {
-    qiso::Output_files out(dir);
-    qiso::run_remesh_stage(p, out);
-    out.commit();
-  }
-  EXPECT_GT(p.quads.number_of_faces(), 800u);
-  const qiso::Json* remesh = p.report.find("remesh");
-  ASSERT_NE(remesh, nullptr);
-  for(const char* key : {"faces_by_sides", "spacing", "seconds", "quad_fraction", "trimmed_faces", "boundary_crossings"})
-    EXPECT_NE(remesh->find(key), nullptr) << key;
-  const std::string text = remesh->dump();
-  EXPECT_NE(text.find("\"mean_quad_edge_length\""), std::string::npos);
-  EXPECT_NE(text.find("\"in_mean_input_edge_lengths\""), std::string::npos);
-  // quads.obj: the same mesh.
-  std::ifstream in(dir / "quads.obj");
-  ASSERT_TRUE(in.good());
-  std::size_t v = 0, f = 0;
-  std::string line;
-  while(std::getline(in, line))
-  {
-    if(line.rfind("v ", 0) == 0) ++v;
-    if(line.rfind("f ", 0) == 0) ++f;
-  }
-  EXPECT_EQ(v, p.quads.number_of_vertices());
-  EXPECT_EQ(f, p.quads.number_of_faces());
-  std::filesystem::remove_all(dir);
-
-  // Without the layout, the stage refuses with a message.
-  qiso::Pipeline empty;
-  Reference_surfaces::copy_to_polygon_mesh(ref, empty.input.mesh);
-  qiso::Output_files out(dir);
-  try
-  {
-    qiso::run_remesh_stage(empty, out);
-    ADD_FAILURE() << "the stage ran without a layout";
-  }
-  catch(const std::exception& e)
-  {
-    EXPECT_NE(std::string(e.what()).find("h:uv"), std::string::npos) << e.what();
-  }
-}
-
 TEST(QuadExtraction, QisoRemeshStageFromTheCommandLine)
 {
   // The whole pipeline up to the remesh stage on the bundled Enneper patch (no cones).
@@ -1784,6 +1713,7 @@ TEST(QuadExtraction, QisoRemeshStageFromTheCommandLine)
   text << report.rdbuf();
   const std::string json = text.str();
   for(const char* key : {"\"remesh\"", "\"faces_by_sides\"", "\"quad_fraction\"", "\"mean_quad_edge_length\"",
+                         "\"in_mean_input_edge_lengths\"", "\"trimmed_faces\"", "\"boundary_crossings\"",
                          "\"euler_characteristic\": 1"})
     EXPECT_NE(json.find(key), std::string::npos) << key;
   Mesh q;

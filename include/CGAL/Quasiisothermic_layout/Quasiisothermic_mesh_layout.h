@@ -174,6 +174,9 @@ struct Quasiisothermic_layout_report
   std::array<double, 4> stage_seconds{{0, 0, 0, 0}}; ///< wall-clock time per stage, by `Pipeline_stage`
 
   // curvature
+  /// The curvatures were given (`Quasiisothermic_mesh_layout::set_principal_curvatures()`),
+  /// not estimated; `curvature` is then empty.
+  bool given_curvatures = false;
   Principal_curvature_report curvature; ///< the estimation
   bool alpha_from_edge_tensors = false; ///< the edge angles come from the normal cycle at edge midpoints
 
@@ -336,6 +339,27 @@ public:
   /// The cones used with `Cone_choice::given`: interior vertices with curvature
   /// \f$\pm\pi\f$ (at most \f$\pi\f$, not 0), adding up to what the boundary angles require.
   void set_cones(std::vector<Cone_type> cones) { given_cones_ = std::move(cones); }
+
+  /// Principal curvatures and unit directions known from elsewhere (the exact ones of a CAD
+  /// surface, say), read at every vertex now: the curvature stage then takes them instead of
+  /// estimating them, and computes the edge angles from `dmax`. The conventions are those of
+  /// `estimate_principal_curvatures()`.
+  ///
+  /// \tparam KMap a readable property map from vertices to `double`
+  /// \tparam DirectionMap a readable property map from vertices to `Vector_3`
+  template <class KMap, class DirectionMap>
+  void set_principal_curvatures(KMap kmax, KMap kmin, DirectionMap dmax, DirectionMap dmin)
+  {
+    curvature_ = new_curvature_maps();
+    for(vertex_descriptor v : vertices(tm_))
+    {
+      put(curvature_.kmax, v, get(kmax, v));
+      put(curvature_.kmin, v, get(kmin, v));
+      put(curvature_.dmax, v, get(dmax, v));
+      put(curvature_.dmin, v, get(dmin, v));
+    }
+    given_curvatures_ = true;
+  }
   Conformal_solver& conformal_solver() { return conformal_solver_; } ///< the conformal solver
   Solver_traits& solver_traits() { return solver_traits_; }          ///< the linear algebra
   /// @}
@@ -423,11 +447,22 @@ private:
 
   void run_curvature_stage(const Options& options)
   {
-    curvature_ = Curvature_maps{get(dynamic_vertex_property_t<double>(), tm_), get(dynamic_vertex_property_t<double>(), tm_),
-                                get(dynamic_vertex_property_t<Vector_3>(), tm_),
-                                get(dynamic_vertex_property_t<Vector_3>(), tm_), get(dynamic_edge_property_t<double>(), tm_)};
-    estimate_curvature(options.curvature);
+    report_.given_curvatures = given_curvatures_;
+    if(given_curvatures_)
+      compute_curvature_line_angles(tm_, curvature_.dmax, curvature_.alpha, parameters::vertex_point_map(vpm_));
+    else
+    {
+      curvature_ = new_curvature_maps();
+      estimate_curvature(options.curvature);
+    }
     check_curvature_is_finite();
+  }
+
+  Curvature_maps new_curvature_maps()
+  {
+    return Curvature_maps{get(dynamic_vertex_property_t<double>(), tm_), get(dynamic_vertex_property_t<double>(), tm_),
+                          get(dynamic_vertex_property_t<Vector_3>(), tm_), get(dynamic_vertex_property_t<Vector_3>(), tm_),
+                          get(dynamic_edge_property_t<double>(), tm_)};
   }
 
   void run_layout_stage(const Options& options)
@@ -670,6 +705,7 @@ private:
   Conformal_solver conformal_solver_;
   Solver_traits solver_traits_;
   std::vector<Cone_type> given_cones_;
+  bool given_curvatures_ = false;
   Report report_;
   Curvature_maps curvature_;
   Layout_maps layout_;

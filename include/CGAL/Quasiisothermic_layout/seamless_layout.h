@@ -6,6 +6,7 @@
 
 #include <CGAL/Quasiisothermic_layout/Cone.h>
 #include <CGAL/Quasiisothermic_layout/Sparse_cholesky_solver_traits.h>
+#include <CGAL/Quasiisothermic_layout/internal/Stopwatch.h>
 
 #include <CGAL/assertions.h>
 #include <CGAL/Named_function_parameters.h>
@@ -81,6 +82,7 @@ struct Seamless_layout_report
   std::size_t flipped_triangles = 0;        ///< the same after
   /// Re-solves with larger weights on folded triangles (see `Seamless_layout_parameters`).
   std::size_t unfolding_rounds = 0;
+  double seconds = 0; ///< wall-clock time
 };
 
 /// \ingroup PkgQuasiisothermicLayoutRef
@@ -174,10 +176,13 @@ make_seamless(const TriangleMesh& tm, HalfedgeUVMap uv, EdgeSeamMap seam,
   using parameters::get_parameter;
   using Solver_traits = typename GetSolver<NamedParameters, Default_sparse_cholesky_solver_traits>::type;
   CGAL_precondition(is_triangle_mesh(tm));
+  const internal::Stopwatch watch;
   const Solver_traits traits = choose_parameter<Solver_traits>(get_parameter(np, internal_np::sparse_linear_solver));
   internal::Seamless_correction<TriangleMesh, HalfedgeUVMap, EdgeSeamMap, Solver_traits> correction(tm, uv, seam, settings,
                                                                                                     traits);
-  return correction(cones);
+  Seamless_layout_report report = correction(cones);
+  report.seconds = watch.seconds();
+  return report;
 }
 
 /// \ingroup PkgQuasiisothermicLayoutRef
