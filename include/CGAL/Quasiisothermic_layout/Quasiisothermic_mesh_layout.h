@@ -447,6 +447,7 @@ private:
 
   void run_curvature_stage(const Options& options)
   {
+    initialize_index_maps();
     report_.given_curvatures = given_curvatures_;
     if(given_curvatures_)
       compute_curvature_line_angles(tm_, curvature_.dmax, curvature_.alpha, parameters::vertex_point_map(vpm_));
@@ -555,11 +556,23 @@ private:
         throw std::runtime_error("the curvature line angle of an edge is not finite");
   }
 
+  // The steps read the index maps of a const mesh, which CGAL does not initialize; the
+  // internal ones of a mesh that has them (Polyhedron_3 with ids) are numbered here, at the
+  // start and after every insertion of vertices.
+  void initialize_index_maps()
+  {
+    CGAL::get_initialized_vertex_index_map(tm_);
+    CGAL::get_initialized_halfedge_index_map(tm_);
+    CGAL::get_initialized_edge_index_map(tm_);
+    CGAL::get_initialized_face_index_map(tm_);
+  }
+
   // Inserted vertices get curvatures by the one rule, the edges around them their alpha from
   // the vertex directions (the only edges that are new or changed).
   void give_curvature_to(const std::vector<Inserted_vertex<vertex_descriptor>>& inserted)
   {
     if(inserted.empty()) return;
+    initialize_index_maps();
     interpolate_principal_curvatures(inserted, curvature_.kmax, curvature_.kmin, curvature_.dmax, curvature_.dmin);
     auto from_vertices = get(dynamic_edge_property_t<double>(), tm_);
     compute_curvature_line_angles(tm_, curvature_.dmax, from_vertices, parameters::vertex_point_map(vpm_));
