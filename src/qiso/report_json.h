@@ -153,6 +153,7 @@ inline Json cone_detection_json(const QL::Cone_detection_report<Mesh::Vertex_ind
     placement["face_splits"] = d.placement.face_splits;
     placement["edge_splits"] = d.placement.edge_splits;
     placement["moved_to_corner"] = d.placement.moved_to_corner;
+    placement["already_at_corner"] = d.placement.already_at_corner;
     placement["kept"] = d.placement.kept;
   }
   r["placement"] = placement;

@@ -1202,15 +1202,18 @@ TEST_F(Cli, KilledAtRandomTimesLeavesAllOrNothing)
     {
       EXPECT_EQ(r.signal, sig);
       ++interrupted;
-      EXPECT_FALSE(fs::exists(out)) << "trial " << trial << ": interrupted run left output";
     }
     else
     {
       EXPECT_EQ(r.exit_code, 0) << r.err;
       ++completed;
-      for(const auto& entry : fs::directory_iterator(dir / "reference"))
-        EXPECT_TRUE(fs::exists(out / entry.path().filename())) << entry.path().filename();
     }
+    // A signal taken after the move into OUTDIR (it is blocked during the move) ends the
+    // process with the output complete; one taken before leaves nothing.
+    EXPECT_TRUE(fs::exists(out) || r.signal != 0) << "trial " << trial;
+    if(fs::exists(out))
+      for(const auto& entry : fs::directory_iterator(dir / "reference"))
+        EXPECT_TRUE(fs::exists(out / entry.path().filename())) << "trial " << trial << ": " << entry.path().filename();
   }
   EXPECT_GT(interrupted, 0);
   std::cout << "interrupted " << interrupted << ", completed " << completed << " of " << trials << " runs ("

@@ -832,7 +832,7 @@ TEST(ConePlacement, InsertedVerticesLieOnTheSurfaceAtTheExactUmbilics)
     for(const auto& c : cones)
       if(c.curvature_over_pi > 0) after.push_back(nearest_umbilic(m.point(c.vertex)));
     ASSERT_EQ(after.size(), before.size());
-    EXPECT_EQ(placed.inserted.size() + placed.moved_to_corner, after.size()) << name;
+    EXPECT_EQ(placed.inserted.size() + placed.moved_to_corner + placed.already_at_corner, after.size()) << name;
     for(std::size_t k = 0; k < after.size(); ++k)
     {
       std::cout << name << ": +pi cone " << k << " at " << before[k] << " -> " << after[k]
@@ -914,7 +914,9 @@ TEST(SeamlessLayout, PipelineLayoutStage)
   EXPECT_EQ(detection.detection.required_curvature_over_pi, 2);
   EXPECT_EQ(QL::total_curvature_over_pi(report.cones), 2);
   EXPECT_LE(std::abs(detection.gauss_bonnet_residual), 1e-9);
-  EXPECT_EQ(detection.placement.inserted.size() + detection.placement.moved_to_corner + detection.placement.kept, 2u);
+  // Every located cone is counted once.
+  const auto& placed = detection.placement;
+  EXPECT_EQ(placed.inserted.size() + placed.moved_to_corner + placed.already_at_corner + placed.kept, 2u);
 
   ASSERT_TRUE(report.seamless);
   const QL::Seamless_layout_report& s = *report.seamless;

@@ -23,3 +23,17 @@ else()
   message(STATUS "test_generic: OpenMesh not found (Debian: libopenmesh-dev); the OpenMesh case of test_generic "
                  "is not built")
 endif()
+
+# The README's library snippet, its first C++ block, compiled as written into a test of
+# test_generic (Generic.ReadmeLibrarySnippet); cmake runs again when the README changes.
+set(QISO_README "${PROJECT_SOURCE_DIR}/README.md")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${QISO_README}")
+file(READ "${QISO_README}" QISO_README_TEXT)
+string(REGEX MATCH "```c\\+\\+\n([^`]*)```" QISO_README_SNIPPET "${QISO_README_TEXT}")
+if(NOT CMAKE_MATCH_1)
+  message(FATAL_ERROR "README.md has no ```c++ block: the library snippet the tests compile")
+endif()
+file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/readme_library_snippet.inc.new" "${CMAKE_MATCH_1}")
+configure_file("${CMAKE_CURRENT_BINARY_DIR}/readme_library_snippet.inc.new"
+               "${CMAKE_CURRENT_BINARY_DIR}/readme_library_snippet.inc" COPYONLY) # touched only when it changed
+target_include_directories(test_generic PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")

@@ -461,6 +461,28 @@ void expect_boundary_slivers_split()
   EXPECT_EQ(num_faces(smooth), smooth_faces);
 }
 
+/// The README's library snippet, as written there (test_generic.cmake copies it out of
+/// README.md), on `mesh`; then what it must have given.
+template <class Mesh>
+void run_readme_library_snippet(Mesh& mesh)
+{
+#include "readme_library_snippet.inc"
+  EXPECT_TRUE(report.ran(QL::Pipeline_stage::optimize));
+  EXPECT_EQ(layout.cones().size(), 2u);
+  EXPECT_GT(num_faces(layout.quad_mesh()), 300u);
+  EXPECT_EQ(num_faces(layout.s_isothermic_mesh()), num_faces(layout.quad_mesh()));
+  EXPECT_EQ(report.incircles, report.s_isothermic.faces_with_incircle);
+  EXPECT_LE(report.s_isothermic.after.planarity.max, s_isothermic_residual);
+  EXPECT_LT(report.modulus.mean, 0.1);
+}
+
+TEST(Generic, ReadmeLibrarySnippet)
+{
+  Surface_mesh_epick mesh;
+  build<Surface_mesh_epick, Epick::Point_3>(mesh, paraboloid());
+  run_readme_library_snippet(mesh);
+}
+
 TEST(Generic, SplitBoundarySlivers)
 {
   expect_boundary_slivers_split<Surface_mesh_epick>();

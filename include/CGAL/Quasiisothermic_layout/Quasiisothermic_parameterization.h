@@ -158,6 +158,9 @@ struct Parameterization_report
 /// translation; the translation is not yet rounded to the grid (the seamless correction is a
 /// separate step).
 ///
+/// In the pipeline (`Quasiisothermic_mesh_layout`): in the layout stage, after the cones; a layout
+/// with cuts then goes to `make_seamless()`.
+///
 /// \tparam TriangleMesh a model of `FaceListGraph` and `EdgeListGraph`: a triangulated disk,
 ///         oriented (the orientation gives the normal of the \f$\alpha\f$ convention)
 /// \tparam ConformalSolver a model of `ConformalSolver`. The intrinsic Delaunay solve of

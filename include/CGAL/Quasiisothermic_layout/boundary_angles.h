@@ -114,6 +114,10 @@ double surface_angle_sum(typename boost::graph_traits<TriangleMesh>::vertex_desc
 /// representative closest to the surface angle sum. A layout with these boundary angles and
 /// one boundary edge placed at its \f$\alpha\f$ has every boundary edge at its \f$\alpha\f$.
 ///
+/// In the pipeline (`Quasiisothermic_mesh_layout`): its `required_cone_curvature_over_pi` is the
+/// total the automatic cones must have (`detect_curvature_line_cones()`), and
+/// `Quasiisothermic_parameterization` computes the angles again for its conformal map.
+///
 /// \tparam TriangleMesh a model of `FaceListGraph` and `HalfedgeListGraph`, oriented
 /// \tparam EdgeAngleMap a readable property map from edges to `double`: \f$\alpha\f$ (eq. 1)
 /// \tparam VertexAngleMap a writable property map from vertices to `double`; only boundary

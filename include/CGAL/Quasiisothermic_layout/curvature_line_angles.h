@@ -65,6 +65,9 @@ double curvature_line_angle(const Vector_3& edge, const Vector_3& dmax, const Ve
 /// projected into the plane of the edge (normal: the sum of the normals of its faces),
 /// and their angles against the edge are averaged as lines, i.e. on the doubled angle.
 ///
+/// In the pipeline (`Quasiisothermic_mesh_layout`): after the curvature estimate, and again for the
+/// edges of every vertex the layout stage inserts.
+///
 /// \tparam TriangleMesh a model of `FaceListGraph` and `EdgeListGraph`
 /// \tparam VertexDirectionMap a readable property map from vertices to `Vector_3`: the
 ///         unit direction of maximal curvature (its sign does not matter)

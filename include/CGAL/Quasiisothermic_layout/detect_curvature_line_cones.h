@@ -496,6 +496,12 @@ private:
 ///    cone of the sign to remove is left is a cone added, at the interior vertex next to the
 ///    boundary vertex whose interior angle was the most ambiguous choice.
 ///
+/// In the pipeline (`Quasiisothermic_mesh_layout`): with `Cone_choice::automatic`, after the
+/// boundary slivers are split, with the total of `compute_boundary_angles()`; the positive
+/// cones then go to their umbilics (`place_cones_at_umbilics()`), and when the seamless
+/// correction folds triangles the detection runs again with a larger cancellation radius
+/// and smoothing length.
+///
 /// \tparam TriangleMesh, VertexCurvatureMap, VertexDirectionMap, EdgeAngleMap, NamedParameters
 ///         as for `compute_curvature_line_singularities()`
 ///

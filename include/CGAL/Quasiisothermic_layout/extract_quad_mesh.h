@@ -179,78 +179,27 @@ struct Quad_mesh_extraction_report
 namespace internal {
 namespace quad_extraction {
 
-template <class TriangleMesh, class HalfedgeUvMap>
-Layout_mesh make_layout_mesh(const TriangleMesh& tm, HalfedgeUvMap uv,
+/// The index of `tm` with the uv of every corner; `vertex_handles` maps its vertices back.
+template <class TriangleMesh, class HalfedgeUvMap, class NamedParameters>
+Layout_mesh make_layout_mesh(const TriangleMesh& tm, HalfedgeUvMap uv, const NamedParameters& np,
                              std::vector<typename boost::graph_traits<TriangleMesh>::vertex_descriptor>& vertex_handles)
 {
-  using Graph_traits = boost::graph_traits<TriangleMesh>;
-  using halfedge_descriptor = typename Graph_traits::halfedge_descriptor;
-  // Vertex and halfedge indices only: the edge index map of CGAL 5.5 needs ids on
-  // Polyhedron_3; edges are numbered here by pairing halfedges.
-  const auto vim = CGAL::get_initialized_vertex_index_map(tm);
-  const auto him = CGAL::get_initialized_halfedge_index_map(tm);
-  std::size_t nv = 0, nh = 0;
-  for(auto v : vertices(tm)) nv = std::max<std::size_t>(nv, std::size_t(get(vim, v)) + 1);
-  for(auto h : halfedges(tm)) nh = std::max<std::size_t>(nh, std::size_t(get(him, h)) + 1);
-
   Layout_mesh m;
-  m.number_of_vertices = nv;
-  const std::size_t nf = std::size_t(std::distance(faces(tm).first, faces(tm).second));
-  m.corner_vertex.reserve(nf);
-  m.corner_uv.reserve(nf);
-  m.side_edge.reserve(nf);
-  m.edge_sides.reserve(nf * 3 / 2 + nv);
-  m.edge_vertices.reserve(nf * 3 / 2 + nv);
-  vertex_handles.assign(nv, typename Graph_traits::vertex_descriptor());
-  m.vertex_on_border.assign(nv, 0);
-  for(auto v : vertices(tm)) vertex_handles[std::size_t(get(vim, v))] = v;
-  std::vector<int> edge_of_halfedge(nh, -1);
-  for(auto f : faces(tm))
+  try
   {
-    const halfedge_descriptor h0 = halfedge(f, tm), h1 = next(h0, tm), h2 = next(h1, tm);
-    if(next(h2, tm) != h0)
-      throw Quad_extraction_error("face " + std::to_string(m.corner_vertex.size()) +
-                                  " of the input has more than three sides; the input must be a triangle mesh");
-    const int fi = int(m.corner_vertex.size());
-    const halfedge_descriptor hs[3] = {h0, h1, h2};
-    std::array<int, 3> cv, se;
-    std::array<Uv, 3> cu;
-    for(int k = 0; k < 3; ++k)
-    {
-      const halfedge_descriptor h = hs[k];
-      cv[std::size_t(k)] = int(get(vim, target(h, tm)));
-      const auto p = get(uv, h);
-      cu[std::size_t(k)] = {{CGAL::to_double(p.x()), CGAL::to_double(p.y())}};
-      // The canonical side of an edge is the first face met that has it.
-      const std::size_t hi = std::size_t(get(him, h)), oi = std::size_t(get(him, opposite(h, tm)));
-      int e = edge_of_halfedge[oi];
-      if(e < 0)
-      {
-        e = int(m.edge_sides.size());
-        m.edge_sides.push_back({{fi, k, -1, -1}});
-        m.edge_vertices.push_back({{int(get(vim, source(h, tm))), cv[std::size_t(k)]}});
-      }
-      else
-      {
-        auto& s = m.edge_sides[std::size_t(e)];
-        if(s[2] >= 0 || edge_of_halfedge[hi] >= 0)
-          throw Quad_extraction_error("the input is not a manifold: the edge between vertices " +
-                                      std::to_string(m.edge_vertices[std::size_t(e)][0]) + " and " +
-                                      std::to_string(m.edge_vertices[std::size_t(e)][1]) + " has more than two faces");
-        s[2] = fi;
-        s[3] = k;
-      }
-      edge_of_halfedge[hi] = e;
-      se[std::size_t(k)] = e;
-      if(is_border(opposite(h, tm), tm))
-      {
-        m.vertex_on_border[std::size_t(cv[std::size_t(k)])] = 1;
-        m.vertex_on_border[std::size_t(get(vim, source(h, tm)))] = 1;
-      }
-    }
-    m.corner_vertex.push_back(cv);
-    m.corner_uv.push_back(cu);
-    m.side_edge.push_back(se);
+    static_cast<Indexed_triangle_mesh&>(m) = make_indexed_triangle_mesh(tm, np);
+  }
+  catch(const std::invalid_argument& e)
+  {
+    throw Quad_extraction_error(std::string("the input cannot be laid out: ") + e.what());
+  }
+  const Indexed_triangle_mesh_descriptors<TriangleMesh> descriptors(tm, m, np);
+  vertex_handles = descriptors.vertex_handles;
+  m.corner_uv.resize(m.number_of_faces());
+  for(std::size_t side = 0; side < descriptors.side_halfedges.size(); ++side)
+  {
+    const auto p = get(uv, descriptors.side_halfedges[side]);
+    m.corner_uv[side / 3][side % 3] = {{CGAL::to_double(p.x()), CGAL::to_double(p.y())}};
   }
   return m;
 }
@@ -266,13 +215,13 @@ void straighten_border_panels(const Layout_mesh& mesh, const Consistent_layout& 
 {
   if(!(options.border_chord_tolerance >= 0) || !(options.min_border_edge >= 0))
     throw std::invalid_argument("the border chord tolerance and the minimum border edge must be >= 0");
-  const std::size_t nv = mesh.number_of_vertices, n_overlay = overlay.number_of_vertices();
+  const std::size_t nv = mesh.number_of_vertices(), n_overlay = overlay.number_of_vertices();
   // The length on the surface of one grid unit along every border edge, at its vertices.
   std::vector<double> scale(n_overlay, 0.0), weight(n_overlay, 0.0);
   for(std::size_t e = 0; e < mesh.number_of_edges(); ++e)
   {
     if(!mesh.is_border_edge(int(e))) continue;
-    const auto& s = mesh.edge_sides[e];
+    const std::array<int, 4> s = mesh.edge_faces(e);
     const Uv& A = layout.corner_uv[std::size_t(s[0])][std::size_t((s[1] + 2) % 3)];
     const Uv& B = layout.corner_uv[std::size_t(s[0])][std::size_t(s[1])];
     const double uv_length = std::hypot(B[0] - A[0], B[1] - A[1]);
@@ -371,13 +320,18 @@ void straighten_border_panels(const Layout_mesh& mesh, const Consistent_layout& 
 /// The output is appended to `quads`; its faces are oriented like the input's, and the
 /// report counts what was added.
 ///
+/// In the pipeline (`Quasiisothermic_mesh_layout`): the remesh stage, on the corrected layout with
+/// the refitted log scale; the pipeline then checks that the cones the extraction found are
+/// the layout's.
+///
 /// \tparam TriangleMesh a model of `FaceListGraph` and `EdgeListGraph`, triangulated
 /// \tparam HalfedgeUvMap a readable property map from halfedges to a 2D point type with
 ///         `x()` and `y()`: for every non-border halfedge `h`, the uv of `target(h)` in `face(h)`
 /// \tparam VertexLogScaleMap a readable property map from vertices to `double`: the log scale
 ///         factors \f$u\f$ of the layout (lengths \f$e^{(u_i+u_j)/2} l_{ij}\f$), up to a constant
 /// \tparam PolygonMesh a model of `MutableFaceGraph` with a vertex point map
-/// \tparam NamedParametersIn optional `vertex_point_map` of `tm`
+/// \tparam NamedParametersIn optional `vertex_point_map`, `vertex_index_map`, `face_index_map`
+///         and `edge_index_map` of `tm`
 /// \tparam NamedParametersOut optional `vertex_point_map` of `quads`
 ///
 /// \throws Quad_extraction_error when the layout is not seamless, folds, or a grid cell meets
@@ -401,13 +355,12 @@ extract_quad_mesh(const TriangleMesh& tm, HalfedgeUvMap uv, VertexLogScaleMap lo
   using out_face = typename boost::graph_traits<PolygonMesh>::face_descriptor;
 
   const internal::Stopwatch watch;
-  const auto vpm = choose_parameter(get_parameter(np_in, internal_np::vertex_point), get_const_property_map(vertex_point, tm));
   auto vpm_out = choose_parameter(get_parameter(np_out, internal_np::vertex_point), get_property_map(vertex_point, quads));
   using Out_point = typename boost::property_traits<decltype(vpm_out)>::value_type;
 
   Quad_mesh_extraction_report<vertex_descriptor> report;
   std::vector<vertex_descriptor> vertex_handles;
-  const Layout_mesh mesh = make_layout_mesh(tm, uv, vertex_handles);
+  const Layout_mesh mesh = make_layout_mesh(tm, uv, np_in, vertex_handles);
   const Consistent_layout layout = make_consistent_layout(mesh, options.seam_tolerance, options.border_snap_tolerance);
   const Grid_overlay overlay = build_grid_overlay(mesh, layout);
   const Cell_faces cells = extract_cell_faces(mesh, layout, overlay);
@@ -417,13 +370,12 @@ extract_quad_mesh(const TriangleMesh& tm, HalfedgeUvMap uv, VertexLogScaleMap lo
   report.max_uv_rounding = layout.max_uv_change;
 
   // Positions of the vertices of the quad mesh.
-  const std::size_t nv = mesh.number_of_vertices, n_overlay = overlay.number_of_vertices();
+  const std::size_t nv = mesh.number_of_vertices(), n_overlay = overlay.number_of_vertices();
   std::vector<std::array<double, 3>> point(nv);
   std::vector<double> u(nv, 0.0);
   for(std::size_t v = 0; v < nv; ++v)
   {
-    const auto& p = get(vpm, vertex_handles[v]);
-    point[v] = {{CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())}};
+    point[v] = {{mesh.points[v].x(), mesh.points[v].y(), mesh.points[v].z()}};
     if(options.lifting == Lifting::projective) u[v] = CGAL::to_double(get(log_scale, vertex_handles[v]));
     if(!std::isfinite(u[v]))
       throw Quad_extraction_error("the log scale factor of vertex " + std::to_string(v) + " is not finite");
@@ -438,7 +390,7 @@ extract_quad_mesh(const TriangleMesh& tm, HalfedgeUvMap uv, VertexLogScaleMap lo
     case Grid_overlay::Kind::edge_crossing:
     {
       const Edge_crossing& c = overlay.crossing(int(id));
-      const auto& s = mesh.edge_sides[std::size_t(overlay.edge_of_crossing(int(id)))];
+      const std::array<int, 4> s = mesh.edge_faces(std::size_t(overlay.edge_of_crossing(int(id))));
       const int a = mesh.corner_vertex[std::size_t(s[0])][std::size_t((s[1] + 2) % 3)];
       const int b = mesh.corner_vertex[std::size_t(s[0])][std::size_t(s[1])];
       const std::array<double, 2> w =

@@ -132,6 +132,9 @@ best_fitting_incircle(typename boost::graph_traits<PolygonMesh>::face_descriptor
 /// of all its edges within `tolerance` times its radius, touches them inside the edges,
 /// and whose vertices lie within `tolerance` times its radius of its plane.
 ///
+/// In the pipeline (`Quasiisothermic_mesh_layout`): on the S-isothermic mesh, with
+/// `S_isothermic_options::incircle_tolerance`.
+///
 /// \tparam PolygonMesh a model of `FaceListGraph`
 /// \param pm the mesh
 /// \param tolerance the relative tolerance of the tangency, the touching and the planarity

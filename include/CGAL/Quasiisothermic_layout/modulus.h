@@ -55,6 +55,9 @@ double layout_line_angle(typename boost::graph_traits<TriangleMesh>::edge_descri
 /// \f$[0, \pi/2]\f$), where \f$\tilde\alpha\f$ is the angle of the edge image with the \f$v\f$
 /// axis, and returns its statistics.
 ///
+/// In the pipeline (`Quasiisothermic_mesh_layout`): at the end of the layout stage, on the
+/// corrected layout.
+///
 /// \tparam TriangleMesh a model of `FaceListGraph` and `EdgeListGraph`
 /// \tparam EdgeAngleMap a readable property map from edges to `double`: \f$\alpha\f$
 /// \tparam HalfedgeUVMap a readable property map from halfedges to a 2D point type: the

@@ -286,6 +286,11 @@ struct S_isothermic_report
 /// its border is where its freedom lies. Triangles (at cones of index +1/2) take part
 /// with their incircles; faces with more than four vertices are kept planar.
 ///
+/// In the pipeline (`Quasiisothermic_mesh_layout`): the optimize stage, on a copy of the quad mesh
+/// with the input triangle mesh as the reference and the pipeline's solver traits; then
+/// `compute_incircles()` on the result, and `S_isothermic_report::warning()` among the
+/// pipeline's warnings.
+///
 /// \tparam PolygonMesh a model of `FaceListGraph` and `EdgeListGraph` with a writable
 ///         vertex point map
 /// \tparam TriangleMesh a model of `FaceListGraph` with triangle faces

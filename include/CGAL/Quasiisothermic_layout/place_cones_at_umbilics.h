@@ -56,6 +56,7 @@ struct Umbilic_placement_report
   std::size_t face_splits = 0;    ///< umbilics inside a triangle, which was split into three
   std::size_t edge_splits = 0;    ///< umbilics on an interior edge, which was split
   std::size_t moved_to_corner = 0; ///< cones moved to the vertex at their umbilic
+  std::size_t already_at_corner = 0; ///< cones that were at the vertex at their umbilic already
   std::size_t kept = 0;           ///< located cones left where they were (negative, or off the mesh)
 };
 
@@ -72,6 +73,10 @@ struct Umbilic_placement_report
 /// existing ones. Cones of negative curvature stay where they are (an angle of \f$3\pi\f$
 /// spread over the three or four triangles of a new vertex makes them degenerate), and so do
 /// cones whose umbilic projects outside the triangles around them.
+///
+/// In the pipeline (`Quasiisothermic_mesh_layout`): with `Cone_placement::umbilic` (the default),
+/// right after `detect_curvature_line_cones()`; the inserted vertices get curvatures from
+/// `interpolate_principal_curvatures()` and their edges their \f$\alpha\f$.
 ///
 /// \tparam TriangleMesh a model of `MutableFaceGraph` and `FaceListGraph` (triangles)
 /// \tparam NamedParameters optional `vertex_point_map` (writable)
@@ -174,7 +179,11 @@ place_cones_at_umbilics(TriangleMesh& tm,
     if(w[largest] >= 1 - settings.vertex_snap)
     {
       const vertex_descriptor v = corner[std::size_t(largest)];
-      if(v == cone->vertex) continue;
+      if(v == cone->vertex)
+      {
+        ++report.already_at_corner;
+        continue;
+      }
       if(is_border(v, tm) || cone_vertices.count(v))
       {
         ++report.kept;

@@ -51,6 +51,11 @@ struct Principal_curvature_options
 /// `Monge_via_jet_fitting` over k-rings or balls (`Jet_fitting_curvature_estimator`) or
 /// the paper's normal-cycle tensor (`Normal_cycle_curvature_estimator`).
 ///
+/// In the pipeline (`Quasiisothermic_mesh_layout`): the curvature stage, unless the curvatures are
+/// given (`Quasiisothermic_mesh_layout::set_principal_curvatures()`) or the options choose the
+/// normal cycle with its edge tensors; the vertices inserted later get theirs from
+/// `interpolate_principal_curvatures()`.
+///
 /// \tparam ConcurrencyTag `CGAL::Sequential_tag` or `CGAL::Parallel_tag` (TBB; the
 ///         default when TBB is available)
 /// \tparam TriangleMesh a model of `FaceListGraph` and `EdgeListGraph`, triangles only

@@ -137,6 +137,9 @@ namespace Quasiisothermic_layout {
 /// translations the cones do not determine are rounded the same way. The transitions hold
 /// exactly by construction: the seam defect is round-off.
 ///
+/// In the pipeline (`Quasiisothermic_mesh_layout`): when the parameterization has cuts, with the
+/// cones it was made with and the pipeline's solver traits; then `refit_log_scale()`.
+///
 /// \tparam TriangleMesh a model of `FaceListGraph` and `HalfedgeListGraph` (triangles)
 /// \tparam HalfedgeUVMap a read-write property map from halfedges to a 2D point type
 ///         constructible from two `double`: the corner of `target(h)` in `face(h)`, in grid
@@ -201,6 +204,9 @@ make_seamless(const TriangleMesh& tm, HalfedgeUVMap uv, EdgeSeamMap seam,
 /// `log_scale` (a correction changes them little), and by a factorization with the solver
 /// traits should they not converge. Edges of zero length in the layout or on the surface
 /// are left out.
+///
+/// In the pipeline (`Quasiisothermic_mesh_layout`): after `make_seamless()`, so that the
+/// projective lifting of `extract_quad_mesh()` reads log scale factors of the corrected layout.
 ///
 /// \tparam TriangleMesh a model of `FaceListGraph` and `EdgeListGraph`
 /// \tparam HalfedgeUVMap a readable property map from halfedges to a 2D point type: for every

@@ -37,6 +37,9 @@ namespace Quasiisothermic_layout {
 /// it is; new vertices are added after the existing ones, each split adding one vertex, two
 /// edges and one face. Meshes without such triangles are left untouched.
 ///
+/// In the pipeline (`Quasiisothermic_mesh_layout`): first in the layout stage, before the cones are
+/// detected; the new vertices get curvatures from `interpolate_principal_curvatures()`.
+///
 /// \tparam TriangleMesh a model of `MutableFaceGraph`, `FaceListGraph` and `HalfedgeListGraph`
 ///         (triangles)
 /// \tparam NamedParameters optional `vertex_point_map` (writable)

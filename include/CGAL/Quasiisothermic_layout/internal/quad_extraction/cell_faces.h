@@ -50,9 +50,9 @@ inline Cell_faces extract_cell_faces(const Layout_mesh& mesh, const Consistent_l
   // Where every overlay vertex lies.
   out.on_border.assign(nv, 0);
   out.grid_point.assign(nv, 0);
-  for(std::size_t v = 0; v < mesh.number_of_vertices; ++v)
+  for(std::size_t v = 0; v < mesh.number_of_vertices(); ++v)
   {
-    out.on_border[v] = mesh.vertex_on_border[v];
+    out.on_border[v] = mesh.on_border[v];
     out.grid_point[v] = is_integer(layout.vertex_uv[v][0]) && is_integer(layout.vertex_uv[v][1]);
   }
   for(std::size_t i = 0; i < G.crossings.size(); ++i)

@@ -19,6 +19,7 @@
 #ifndef CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_QUAD_EXTRACTION_CONSISTENT_LAYOUT_H
 #define CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_QUAD_EXTRACTION_CONSISTENT_LAYOUT_H
 
+#include <CGAL/Quasiisothermic_layout/internal/Indexed_triangle_mesh.h>
 #include <CGAL/Quasiisothermic_layout/internal/constants.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -125,41 +126,36 @@ inline int orientation(const Uv& a, const Uv& b, const Uv& c)
   return int(CGAL::orientation(K::Point_2(a[0], a[1]), K::Point_2(b[0], b[1]), K::Point_2(c[0], c[1])));
 }
 
-/// An index-based triangle mesh with per-corner uv. Corner k of face f is the target of
-/// its k-th halfedge (halfedges in `next` order); side k of f is that halfedge, from
-/// corner k+2 to corner k (indices mod 3).
-struct Layout_mesh
+/// The mesh of a layout: the package's index of the triangle mesh with the uv of every
+/// corner. An edge's canonical side is the one of smaller id; crossings of grid lines with
+/// the edge are computed in its chart.
+struct Layout_mesh : Indexed_triangle_mesh
 {
-  std::size_t number_of_vertices = 0;
-  std::vector<std::array<int, 3>> corner_vertex; // per face
-  std::vector<std::array<Uv, 3>> corner_uv;      // per face, as given by the layout
-  std::vector<std::array<int, 3>> side_edge;     // per face
-  /// Per edge: the face and side on its first side, and on its second (-1 on the border).
-  /// The first side is the edge's canonical side: its chart is the one crossings are
-  /// computed in.
-  std::vector<std::array<int, 4>> edge_sides;
-  std::vector<std::array<int, 2>> edge_vertices; // per edge, for messages
-  std::vector<char> vertex_on_border;
+  std::vector<std::array<Uv, 3>> corner_uv; ///< per face, as given by the layout
 
   std::string edge_name(std::size_t e) const
   {
     return "the edge between vertices " + std::to_string(edge_vertices[e][0]) + " and " + std::to_string(edge_vertices[e][1]);
   }
 
-  std::size_t number_of_faces() const { return corner_vertex.size(); }
-  std::size_t number_of_edges() const { return edge_sides.size(); }
-  bool is_border_edge(int e) const { return edge_sides[std::size_t(e)][2] < 0; }
+  /// The face and side index of the canonical side of edge e, then those of the other
+  /// side ({-1, -1} on the border).
+  std::array<int, 4> edge_faces(std::size_t e) const
+  {
+    std::array<int, 2> s = edge_sides[e];
+    if(s[1] >= 0 && s[1] < s[0]) std::swap(s[0], s[1]);
+    return {{s[0] / 3, s[0] % 3, s[1] < 0 ? -1 : s[1] / 3, s[1] < 0 ? -1 : s[1] % 3}};
+  }
   /// The face and side across side k of f, or {-1, -1}.
   std::array<int, 2> across(int f, int k) const
   {
-    const auto& s = edge_sides[std::size_t(side_edge[std::size_t(f)][std::size_t(k)])];
-    if(s[0] == f && s[1] == k) return {{s[2], s[3]}};
-    return {{s[0], s[1]}};
+    const int o = opposite_side(3 * f + k);
+    return o < 0 ? std::array<int, 2>{{-1, -1}} : std::array<int, 2>{{o / 3, o % 3}};
   }
   bool is_canonical_side(int f, int k) const
   {
-    const auto& s = edge_sides[std::size_t(side_edge[std::size_t(f)][std::size_t(k)])];
-    return s[0] == f && s[1] == k;
+    const int o = opposite_side(3 * f + k);
+    return o < 0 || 3 * f + k < o;
   }
 };
 
@@ -215,7 +211,7 @@ inline Consistent_layout make_consistent_layout(const Layout_mesh& mesh, double 
   // The transition of every interior edge, from the uv of its two ends on both sides.
   for(std::size_t e = 0; e < ne; ++e)
   {
-    const auto& s = mesh.edge_sides[e];
+    const std::array<int, 4> s = mesh.edge_faces(e);
     if(s[2] < 0) continue;
     const auto& cf = mesh.corner_uv[std::size_t(s[0])];
     const auto& cg = mesh.corner_uv[std::size_t(s[2])];
@@ -248,7 +244,7 @@ inline Consistent_layout make_consistent_layout(const Layout_mesh& mesh, double 
   // Corners around each vertex, in rotation order: from corner k of f across side k+1 to
   // the corner of the same vertex in the next face. A border vertex's fan starts at the
   // corner whose side k is a border edge.
-  std::vector<std::array<int, 2>> fan_start(mesh.number_of_vertices, {{-1, -1}});
+  std::vector<std::array<int, 2>> fan_start(mesh.number_of_vertices(), {{-1, -1}});
   for(std::size_t f = 0; f < nf; ++f)
     for(int k = 0; k < 3; ++k)
     {
@@ -263,11 +259,11 @@ inline Consistent_layout make_consistent_layout(const Layout_mesh& mesh, double 
   // its reference rounded to the dyadic grid, so that these maps are exact; the corners of
   // every other vertex keep their given value (those of its first corner).
   out.corner_uv.assign(nf, {});
-  out.vertex_uv.assign(mesh.number_of_vertices, Uv{{0, 0}});
+  out.vertex_uv.assign(mesh.number_of_vertices(), Uv{{0, 0}});
   std::vector<char> reached(3 * nf, 0);
   std::vector<std::array<int, 2>> fan;
   std::vector<Grid_transform> wedge;
-  for(std::size_t v = 0; v < mesh.number_of_vertices; ++v)
+  for(std::size_t v = 0; v < mesh.number_of_vertices(); ++v)
   {
     const auto start = fan_start[v];
     if(start[0] < 0) continue;
@@ -341,10 +337,10 @@ inline Consistent_layout make_consistent_layout(const Layout_mesh& mesh, double 
 
   // Border vertices within round-off of a grid line go onto it.
   if(border_snap > 0)
-    for(std::size_t v = 0; v < mesh.number_of_vertices; ++v)
+    for(std::size_t v = 0; v < mesh.number_of_vertices(); ++v)
     {
       const auto start = fan_start[v];
-      if(start[0] < 0 || !mesh.vertex_on_border[v]) continue;
+      if(start[0] < 0 || !mesh.on_border[v]) continue;
       Uv target = out.vertex_uv[v];
       bool moved = false;
       for(int a = 0; a < 2; ++a)
@@ -404,7 +400,7 @@ inline Consistent_layout make_consistent_layout(const Layout_mesh& mesh, double 
   }
 
   // Angle sums of the cones, for the report.
-  std::vector<int> cone_of(mesh.number_of_vertices, -1);
+  std::vector<int> cone_of(mesh.number_of_vertices(), -1);
   for(std::size_t i = 0; i < out.cones.size(); ++i) cone_of[std::size_t(out.cones[i].vertex)] = int(i);
   for(std::size_t f = 0; f < nf && !out.cones.empty(); ++f)
     for(int k = 0; k < 3; ++k)

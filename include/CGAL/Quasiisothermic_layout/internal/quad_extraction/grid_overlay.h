@@ -136,8 +136,8 @@ inline Grid_overlay build_grid_overlay(const Layout_mesh& mesh, const Consistent
   using namespace overlay_detail;
   const std::size_t nf = mesh.number_of_faces(), ne = mesh.number_of_edges();
   Grid_overlay G;
-  G.number_of_mesh_vertices = mesh.number_of_vertices;
-  const int nv = int(mesh.number_of_vertices);
+  G.number_of_mesh_vertices = mesh.number_of_vertices();
+  const int nv = int(mesh.number_of_vertices());
 
   // Crossings of every edge, in the chart of its canonical side, ordered along it.
   G.crossing_begin.resize(ne + 1);
@@ -145,7 +145,7 @@ inline Grid_overlay build_grid_overlay(const Layout_mesh& mesh, const Consistent
   for(std::size_t e = 0; e < ne; ++e)
   {
     G.crossing_begin[e] = G.crossings.size();
-    const auto& s = mesh.edge_sides[e];
+    const std::array<int, 4> s = mesh.edge_faces(e);
     const Uv A = layout.corner_uv[std::size_t(s[0])][std::size_t((s[1] + 2) % 3)];
     const Uv B = layout.corner_uv[std::size_t(s[0])][std::size_t(s[1])];
     const double d[2] = {B[0] - A[0], B[1] - A[1]};
@@ -202,7 +202,7 @@ inline Grid_overlay build_grid_overlay(const Layout_mesh& mesh, const Consistent
   std::vector<std::array<int, 2>> slot_side(G.crossings.size() + ne, {{-1, -1}});
   auto slot_begin = [&](std::size_t e) { return G.crossing_begin[e] + e; };
 
-  G.vertex_piece.assign(mesh.number_of_vertices, -1);
+  G.vertex_piece.assign(mesh.number_of_vertices(), -1);
   G.piece_begin.reserve(nf + G.crossings.size() + 1);
   G.piece_face.reserve(nf + G.crossings.size());
   G.sides.reserve(3 * nf + 4 * G.crossings.size());
