@@ -180,18 +180,31 @@ inline bool is_number_token(const std::string& t)
 // OFF: CGAL's File_scanner_OFF reads the header; the body is walked exactly as the reader
 // walks it (one line per vertex and per face after skipping comments), and each face line
 // is checked before the reader resizes a polygon to the count at its start.
-inline void prescan_off(std::istream& in, const std::string& name, std::size_t bytes)
+class Off_prescan
 {
-  // CGAL's header parser adds the vertex and face counts in int arithmetic: bound every
-  // number of the header by the file size before it reads them. The header is the keyword
-  // (which may be missing), the dimension for "nOFF", and the three counts; the numbers
-  // after them are coordinates, which may be large integers.
+public:
+  Off_prescan(std::istream& in, const std::string& name, std::size_t bytes) : in_(in), name_(name), bytes_(bytes) {}
+
+  void run()
   {
-    const std::streampos start = in.tellg();
+    check_header_numbers();
+    read_header();
+    for(std::size_t i = 0; i < nv_; ++i) check_vertex_line(i);
+    for(std::size_t f = 0; f < nf_; ++f) check_face_line(f);
+  }
+
+private:
+  /// CGAL's header parser adds the vertex and face counts in int arithmetic: bounds every
+  /// number of the header by the file size before it reads them, then rewinds. The header is
+  /// the keyword (which may be missing), the dimension for "nOFF", and the three counts; the
+  /// numbers after them are coordinates, which may be large integers.
+  void check_header_numbers()
+  {
+    const std::streampos start = in_.tellg();
     std::string line, token;
     int numbers = 0, header_numbers = 3;
     bool first = true;
-    while(numbers < header_numbers && std::getline(in, line))
+    while(numbers < header_numbers && std::getline(in_, line))
     {
       std::istringstream ss(line.substr(0, line.find('#')));
       while(numbers < header_numbers && ss >> token)
@@ -201,7 +214,7 @@ inline void prescan_off(std::istream& in, const std::string& name, std::size_t b
         // keywords end at any character that is not alphanumeric, so BINARY may also follow
         // OFF within one token here ("OFF\x0eBINARY").
         if(token.find("BINARY") != std::string::npos)
-          throw Input_error("'" + name + "' is a binary OFF file; qiso reads ASCII OFF, OBJ or PLY");
+          throw Input_error("'" + name_ + "' is a binary OFF file; qiso reads ASCII OFF, OBJ or PLY");
         const bool keyword = first && token.find("OFF") != std::string::npos;
         first = false;
         if(keyword)
@@ -210,126 +223,164 @@ inline void prescan_off(std::istream& in, const std::string& name, std::size_t b
           continue;
         }
         ++numbers;
-        const std::size_t sign = (token[0] == '-' || token[0] == '+') ? 1 : 0;
-        std::size_t digits = sign;
-        while(digits < token.size() && std::isdigit((unsigned char)token[digits])) ++digits;
-        if(digits == sign) continue;
-        if(token[0] == '-' && token.find_first_not_of("0", 1) < digits)
-          throw Input_error("'" + name + "' has a negative count (" + excerpt(token.substr(0, digits)) +
-                            ") in its OFF header");
-        token = token.substr(sign, digits - sign);
-        digits -= sign;
-        if(digits > 12 || std::stoull(token.substr(0, digits)) > bytes)
-          throw Input_error("'" + name + "' announces " + excerpt(token.substr(0, digits)) +
-                            " elements in its OFF header but holds only " + std::to_string(bytes) +
-                            " bytes: truncated or corrupt header");
+        check_header_count(token);
       }
     }
-    in.clear();
-    in.seekg(start);
+    in_.clear();
+    in_.seekg(start);
   }
-  CGAL::File_scanner_OFF scanner(in, false);
-  if(in.fail()) throw Input_error("'" + name + "' is not an OFF file (malformed or missing OFF header)");
-  if(scanner.binary()) throw Input_error("'" + name + "' is a binary OFF file; qiso reads ASCII OFF, OBJ or PLY");
-  if(scanner.skel()) throw Input_error("'" + name + "' is a SKEL file, not an OFF surface");
-  if(scanner.n_dimensional() && scanner.dimension() != 3)
-    throw Input_error("'" + name + "' has " + std::to_string(scanner.dimension()) +
-                      "-dimensional vertices; qiso needs 3D");
-  if(scanner.has_textures())
-    throw Input_error("'" + name + "' is an OFF file with texture coordinates (ST prefix), which qiso does not read");
-  const std::size_t nv = scanner.size_of_vertices(), nf = scanner.size_of_facets();
-  // A vertex line has at least 6 bytes ("0 0 0\n"), a face line at least 8 ("3 0 1 2\n").
-  if(nv > bytes / 6 || nf > bytes / 8 || nv * 6 + nf * 8 > bytes)
-    throw Input_error("'" + name + "' announces " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
-                      " faces but holds only " + std::to_string(bytes) + " bytes: truncated or corrupt header");
-  // Entries of a vertex line: coordinates, then normals (N), then colors (C). CGAL's scanner
-  // indexes colors without bounds checks and keeps reading colors once one line had them,
-  // and reads one color entry as an index into a fixed color map: so with C, every vertex
-  // line, and every face line, must carry the same number of color entries, 0, 3 or 4.
-  const std::size_t coordinates = scanner.is_homogeneous() ? 4 : 3;
-  const std::size_t min_entries = coordinates + (scanner.has_normals() ? coordinates : 0);
-  const bool colors = scanner.has_colors();
-  long vertex_colors = -1, face_colors = -1;
-  auto check_colors = [&](long& expected, std::size_t count, const char* what, std::size_t index) {
-    if(!colors) return;
-    if(count != 0 && count != 3 && count != 4)
-      throw Input_error("'" + name + "': " + what + " " + std::to_string(index) + " has " + std::to_string(count) +
-                        " color entries (0, 3 or 4 expected)");
-    if(expected >= 0 && long(count) != expected)
-      throw Input_error("'" + name + "': " + what + " " + std::to_string(index) + " has " + std::to_string(count) +
-                        " color entries, but the first " + what + " has " + std::to_string(expected));
-    expected = long(count);
-  };
-  std::string line;
-  std::vector<double> entries;
-  std::istringstream ss; // one stream for all lines: constructing one per line costs more than the parsing
-  // CGAL converts the first three color entries to bytes unchecked: as they are when all
-  // three are integers, else times 255.
-  auto check_color_range = [&](std::size_t first, std::size_t count, const char* what, std::size_t index) {
-    if(!colors || count < 3) return;
-    bool fractional = false;
-    for(std::size_t k = first; k < first + 3; ++k) fractional = fractional || entries[k] != std::floor(entries[k]);
-    const double top = fractional ? 1.0 : 255.0;
-    for(std::size_t k = first; k < first + 3; ++k)
-      if(!(entries[k] >= 0 && entries[k] <= top))
-        throw Input_error("'" + name + "': " + what + " " + std::to_string(index) + " has the color entry " +
-                          format_number(entries[k]) + ", outside " + (fractional ? "0 to 1" : "0 to 255"));
-  };
-  auto read_line = [&]() -> bool {
-    in >> CGAL::skip_comment_OFF;
-    in.clear(in.rdstate() & ~std::ios::failbit);
-    line.clear();
-    if(!std::getline(in, line)) return false;
-    const std::size_t hash = line.find('#');
-    if(hash != std::string::npos) line.erase(hash);
-    ss.clear();
-    ss.str(line);
-    entries.clear();
+
+  /// Refuses a header number whose leading digits are a negative count or one larger than
+  /// the file; a token without leading digits is left to CGAL's parser.
+  void check_header_count(std::string token) const
+  {
+    const std::size_t sign = (token[0] == '-' || token[0] == '+') ? 1 : 0;
+    std::size_t digits = sign;
+    while(digits < token.size() && std::isdigit((unsigned char)token[digits])) ++digits;
+    if(digits == sign) return;
+    if(token[0] == '-' && token.find_first_not_of("0", 1) < digits)
+      throw Input_error("'" + name_ + "' has a negative count (" + excerpt(token.substr(0, digits)) +
+                        ") in its OFF header");
+    token = token.substr(sign, digits - sign);
+    digits -= sign;
+    if(digits > 12 || std::stoull(token.substr(0, digits)) > bytes_)
+      throw Input_error("'" + name_ + "' announces " + excerpt(token.substr(0, digits)) +
+                        " elements in its OFF header but holds only " + std::to_string(bytes_) +
+                        " bytes: truncated or corrupt header");
+  }
+
+  /// Reads the header with CGAL's scanner, refuses the OFF variants qiso does not read and
+  /// counts the file cannot hold, and keeps what the vertex and face lines must carry.
+  void read_header()
+  {
+    CGAL::File_scanner_OFF scanner(in_, false);
+    if(in_.fail()) throw Input_error("'" + name_ + "' is not an OFF file (malformed or missing OFF header)");
+    if(scanner.binary())
+      throw Input_error("'" + name_ + "' is a binary OFF file; qiso reads ASCII OFF, OBJ or PLY");
+    if(scanner.skel()) throw Input_error("'" + name_ + "' is a SKEL file, not an OFF surface");
+    if(scanner.n_dimensional() && scanner.dimension() != 3)
+      throw Input_error("'" + name_ + "' has " + std::to_string(scanner.dimension()) +
+                        "-dimensional vertices; qiso needs 3D");
+    if(scanner.has_textures())
+      throw Input_error("'" + name_ +
+                        "' is an OFF file with texture coordinates (ST prefix), which qiso does not read");
+    nv_ = scanner.size_of_vertices();
+    nf_ = scanner.size_of_facets();
+    // A vertex line has at least 6 bytes ("0 0 0\n"), a face line at least 8 ("3 0 1 2\n").
+    if(nv_ > bytes_ / 6 || nf_ > bytes_ / 8 || nv_ * 6 + nf_ * 8 > bytes_)
+      throw Input_error("'" + name_ + "' announces " + std::to_string(nv_) + " vertices and " + std::to_string(nf_) +
+                        " faces but holds only " + std::to_string(bytes_) + " bytes: truncated or corrupt header");
+    // Entries of a vertex line: coordinates, then normals (N), then colors (C). CGAL's scanner
+    // indexes colors without bounds checks and keeps reading colors once one line had them,
+    // and reads one color entry as an index into a fixed color map: so with C, every vertex
+    // line, and every face line, must carry the same number of color entries, 0, 3 or 4.
+    const std::size_t coordinates = scanner.is_homogeneous() ? 4 : 3;
+    min_entries_ = coordinates + (scanner.has_normals() ? coordinates : 0);
+    colors_ = scanner.has_colors();
+  }
+
+  /// Reads the next line as CGAL's reader does (after comments) into `line_`, and its numbers
+  /// into `entries_`. False where the file ends, or has a blank line, where a record is due.
+  bool read_record()
+  {
+    in_ >> CGAL::skip_comment_OFF;
+    in_.clear(in_.rdstate() & ~std::ios::failbit);
+    line_.clear();
+    if(!std::getline(in_, line_)) return false;
+    const std::size_t hash = line_.find('#');
+    if(hash != std::string::npos) line_.erase(hash);
+    ss_.clear();
+    ss_.str(line_);
+    entries_.clear();
     double d;
-    while(ss >> CGAL::IO::iformat(d)) entries.push_back(d);
-    return true;
-  };
-  auto truncated = [&](const char* what, std::size_t i, std::size_t n) {
-    return Input_error("'" + name + "' is truncated: it ends at " + what + " " + std::to_string(i) + " of the " +
+    while(ss_ >> CGAL::IO::iformat(d)) entries_.push_back(d);
+    return !entries_.empty() || line_.find_first_not_of(" \t\r") != std::string::npos;
+  }
+
+  Input_error truncated(const char* what, std::size_t i, std::size_t n) const
+  {
+    return Input_error("'" + name_ + "' is truncated: it ends at " + what + " " + std::to_string(i) + " of the " +
                        std::to_string(n) + " " + (std::strcmp(what, "vertex") == 0 ? "vertices" : "faces") +
                        " its header announces");
-  };
-  for(std::size_t i = 0; i < nv; ++i)
-  {
-    if(!read_line() || (entries.empty() && line.find_first_not_of(" \t\r") == std::string::npos))
-      throw truncated("vertex", i, nv);
-    if(entries.size() < min_entries && in.eof()) throw truncated("vertex", i, nv);
-    if(entries.size() < min_entries)
-      throw Input_error("'" + name + "': vertex " + std::to_string(i) + " has " + std::to_string(entries.size()) +
-                        " readable numbers, " + std::to_string(min_entries) + " needed ('" + excerpt(line) + "')");
-    check_colors(vertex_colors, entries.size() - min_entries, "vertex", i);
-    check_color_range(min_entries, entries.size() - min_entries, "vertex", i);
   }
-  for(std::size_t f = 0; f < nf; ++f)
+
+  /// With colors, `count` color entries on a line, as many as on the first line of its kind.
+  void check_colors(long& expected, std::size_t count, const char* what, std::size_t index) const
   {
-    if(!read_line() || (entries.empty() && line.find_first_not_of(" \t\r") == std::string::npos))
-      throw truncated("face", f, nf);
-    if(entries.empty())
-      throw Input_error("'" + name + "': face " + std::to_string(f) + " is not a list of numbers ('" + excerpt(line) + "')");
-    const double count = entries[0];
-    if(count >= 0 && count == std::floor(count) && count > double(entries.size() - 1) && in.eof() && count < 1e6)
-      throw truncated("face", f, nf);
-    if(!(count >= 0) || count != std::floor(count) || count > double(entries.size() - 1))
-      throw Input_error("'" + name + "': face " + std::to_string(f) + " announces " + format_number(count) +
-                        " vertices but its line holds " + std::to_string(entries.size() - 1) + " indices");
+    if(!colors_) return;
+    if(count != 0 && count != 3 && count != 4)
+      throw Input_error("'" + name_ + "': " + what + " " + std::to_string(index) + " has " + std::to_string(count) +
+                        " color entries (0, 3 or 4 expected)");
+    if(expected >= 0 && long(count) != expected)
+      throw Input_error("'" + name_ + "': " + what + " " + std::to_string(index) + " has " + std::to_string(count) +
+                        " color entries, but the first " + what + " has " + std::to_string(expected));
+    expected = long(count);
+  }
+
+  /// CGAL converts the first three color entries to bytes unchecked: as they are when all
+  /// three are integers, else times 255: so each lies in 0 to 255, or in 0 to 1 when one is not an integer.
+  void check_color_range(std::size_t first, std::size_t count, const char* what, std::size_t index) const
+  {
+    if(!colors_ || count < 3) return;
+    bool fractional = false;
+    for(std::size_t k = first; k < first + 3; ++k) fractional = fractional || entries_[k] != std::floor(entries_[k]);
+    const double top = fractional ? 1.0 : 255.0;
+    for(std::size_t k = first; k < first + 3; ++k)
+      if(!(entries_[k] >= 0 && entries_[k] <= top))
+        throw Input_error("'" + name_ + "': " + what + " " + std::to_string(index) + " has the color entry " +
+                          format_number(entries_[k]) + ", outside " + (fractional ? "0 to 1" : "0 to 255"));
+  }
+
+  /// Vertex `i`: its coordinates (and normals), then the color entries.
+  void check_vertex_line(std::size_t i)
+  {
+    if(!read_record()) throw truncated("vertex", i, nv_);
+    if(entries_.size() < min_entries_ && in_.eof()) throw truncated("vertex", i, nv_);
+    if(entries_.size() < min_entries_)
+      throw Input_error("'" + name_ + "': vertex " + std::to_string(i) + " has " + std::to_string(entries_.size()) +
+                        " readable numbers, " + std::to_string(min_entries_) + " needed ('" + excerpt(line_) + "')");
+    check_colors(vertex_colors_, entries_.size() - min_entries_, "vertex", i);
+    check_color_range(min_entries_, entries_.size() - min_entries_, "vertex", i);
+  }
+
+  /// Face `f`: a vertex count of at least 3 that its line holds, as many vertex indices in
+  /// range, then the color entries.
+  void check_face_line(std::size_t f)
+  {
+    if(!read_record()) throw truncated("face", f, nf_);
+    if(entries_.empty())
+      throw Input_error("'" + name_ + "': face " + std::to_string(f) + " is not a list of numbers ('" +
+                        excerpt(line_) + "')");
+    const double count = entries_[0];
+    if(count >= 0 && count == std::floor(count) && count > double(entries_.size() - 1) && in_.eof() && count < 1e6)
+      throw truncated("face", f, nf_);
+    if(!(count >= 0) || count != std::floor(count) || count > double(entries_.size() - 1))
+      throw Input_error("'" + name_ + "': face " + std::to_string(f) + " announces " + format_number(count) +
+                        " vertices but its line holds " + std::to_string(entries_.size() - 1) + " indices");
     const std::size_t n = std::size_t(count);
     if(n < 3)
-      throw Input_error("'" + name + "': face " + std::to_string(f) + " has " + std::to_string(n) +
+      throw Input_error("'" + name_ + "': face " + std::to_string(f) + " has " + std::to_string(n) +
                         " vertices (at least 3 needed)");
-    check_colors(face_colors, entries.size() - 1 - n, "face", f);
-    check_color_range(1 + n, entries.size() - 1 - n, "face", f);
+    check_colors(face_colors_, entries_.size() - 1 - n, "face", f);
+    check_color_range(1 + n, entries_.size() - 1 - n, "face", f);
     for(std::size_t k = 1; k <= n; ++k)
-      if(!(entries[k] >= 0) || entries[k] != std::floor(entries[k]) || entries[k] >= double(nv))
-        throw Input_error("'" + name + "': face " + std::to_string(f) + " refers to vertex " +
-                          format_number(entries[k]) + ", but the vertices are numbered 0 to " +
-                          std::to_string(nv) + " - 1");
+      if(!(entries_[k] >= 0) || entries_[k] != std::floor(entries_[k]) || entries_[k] >= double(nv_))
+        throw Input_error("'" + name_ + "': face " + std::to_string(f) + " refers to vertex " +
+                          format_number(entries_[k]) + ", but the vertices are numbered 0 to " +
+                          std::to_string(nv_) + " - 1");
   }
-}
+
+  std::istream& in_;
+  const std::string& name_;
+  const std::size_t bytes_;
+  std::size_t nv_ = 0, nf_ = 0;   // as the header announces them
+  std::size_t min_entries_ = 0;   // of a vertex line: coordinates, and normals with N
+  bool colors_ = false;           // C: color entries may follow a vertex's and a face's numbers
+  long vertex_colors_ = -1, face_colors_ = -1; // color entries of the first vertex and face line
+  std::string line_;
+  std::vector<double> entries_;
+  std::istringstream ss_; // one stream for all lines: constructing one per line costs more than the parsing
+};
 
 // ---------------------------------------------------------------------------------------
 // PLY: the header is parsed as CGAL's PLY_reader parses it, then the body is walked
@@ -371,193 +422,255 @@ inline bool ply_scalar_type(const std::string& t, int& bytes, bool& integral, bo
   return false;
 }
 
-inline void prescan_ply(std::istream& in, const std::string& name, std::size_t bytes)
+/// The PLY pre-scan: the header, the elements qiso needs, then the body.
+class Ply_prescan
 {
-  auto refuse = [&](const std::string& what) { throw Input_error("'" + name + "': " + what); };
-  std::vector<Ply_element> elements;
-  int format = -1; // 0 ascii, 1 little endian, 2 big endian
-  std::string line;
-  std::size_t line_number = 0;
-  bool ended = false;
-  while(std::getline(in, line))
-  {
-    ++line_number;
-    std::istringstream ss(line);
-    if(line_number == 1)
-    {
-      std::string magic;
-      if(!(ss >> magic) || magic != "ply") throw Input_error("'" + name + "' is not a PLY file (no 'ply' magic)");
-      continue;
-    }
-    if(line_number == 2)
-    {
-      std::string tag, kind, version;
-      if(!(ss >> tag >> kind >> version) || tag != "format")
-        refuse("malformed PLY format line '" + excerpt(line) + "'");
-      if(kind == "ascii") format = 0;
-      else if(kind == "binary_little_endian") format = 1;
-      else if(kind == "binary_big_endian") format = 2;
-      else refuse("unknown PLY format '" + excerpt(kind) + "'");
-      continue;
-    }
-    std::string keyword;
-    if(!(ss >> keyword)) refuse("empty line " + std::to_string(line_number) + " in the PLY header");
-    if(keyword == "element")
-    {
-      Ply_element e;
-      std::string count;
-      long long value = -1;
-      if(!(ss >> e.name >> count) || !parse_integer_token(count, value) || value < 0)
-        refuse("malformed PLY element line '" + excerpt(line) + "'");
-      e.count = (unsigned long long)value;
-      if(e.count > bytes) // every element takes at least one byte
-        refuse("announces " + std::to_string(e.count) + " " + excerpt(e.name) + " elements but holds only " +
-               std::to_string(bytes) + " bytes: truncated or corrupt header");
-      elements.push_back(e);
-    }
-    else if(keyword == "property")
-    {
-      if(elements.empty()) refuse("PLY property line before any element: '" + excerpt(line) + "'");
-      Ply_property p;
-      std::string type;
-      if(!(ss >> type)) refuse("malformed PLY property line '" + excerpt(line) + "'");
-      if(type == "list")
-      {
-        std::string size_type, value_type;
-        bool size_integral = false;
-        if(!(ss >> size_type >> value_type >> p.name)) refuse("malformed PLY property line '" + excerpt(line) + "'");
-        if(!ply_scalar_type(size_type, p.size_bytes, size_integral, p.size_signed) || !size_integral)
-          refuse("unsupported PLY list length type '" + excerpt(size_type) + "'");
-        if(!ply_scalar_type(value_type, p.bytes, p.integral, p.is_signed))
-          refuse("unsupported PLY property type '" + excerpt(value_type) + "'");
-        p.list = true;
-      }
-      else
-      {
-        if(!(ss >> p.name)) refuse("malformed PLY property line '" + excerpt(line) + "'");
-        if(!ply_scalar_type(type, p.bytes, p.integral, p.is_signed))
-          refuse("unsupported PLY property type '" + excerpt(type) + "'");
-      }
-      elements.back().properties.push_back(p);
-    }
-    else if(keyword == "end_header")
-    {
-      ended = true;
-      break;
-    }
-    else if(keyword != "comment" && keyword != "obj_info")
-      refuse("unknown PLY header keyword '" + excerpt(keyword) + "'");
-  }
-  if(!ended) throw Input_error("'" + name + "' is truncated: its PLY header has no end_header line");
-  if(format < 0) refuse("the PLY header has no format line");
+public:
+  Ply_prescan(std::istream& in, const std::string& name, std::size_t bytes) : in_(in), name_(name), bytes_(bytes) {}
 
-  bool have_vertices = false, have_faces = false;
-  for(const Ply_element& e : elements)
+  void run()
   {
-    if(e.name == "vertex" || e.name == "vertices")
-    {
-      for(const char* axis : {"x", "y", "z"})
-      {
-        auto it = std::find_if(e.properties.begin(), e.properties.end(),
-                               [&](const Ply_property& p) { return p.name == axis; });
-        if(it == e.properties.end() || it->list || it->integral)
-          refuse(std::string("the PLY vertices have no floating-point '") + axis + "' property");
-      }
-      have_vertices = true;
-    }
-    if(e.name == "face" || e.name == "faces")
-    {
-      auto it = std::find_if(e.properties.begin(), e.properties.end(), [&](const Ply_property& p) {
-        return p.name == "vertex_indices" || p.name == "vertex_index";
-      });
-      if(it == e.properties.end() || !it->list || it->bytes != 4 || !it->integral)
-        refuse("the PLY faces have no 'vertex_indices' list of int or uint");
-      have_faces = true;
-    }
+    read_header();
+    check_elements();
+    if(format_ == 0)
+      check_ascii_body();
+    else
+      check_binary_body();
   }
-  if(!have_vertices) refuse("the PLY file has no vertex element");
-  if(!have_faces) refuse("the PLY file has no face element");
 
-  if(format == 0)
+private:
+  [[noreturn]] void refuse(const std::string& what) const { throw Input_error("'" + name_ + "': " + what); }
+
+  Input_error truncated(const Ply_element& e, unsigned long long item) const
   {
-    std::string token;
-    auto next = [&](const Ply_element& e, unsigned long long item) -> const std::string& {
-      if(!(in >> token))
-        throw Input_error("'" + name + "' is truncated: it ends in " + excerpt(e.name) + " " + std::to_string(item) +
-                          " of the " + std::to_string(e.count) + " its header announces");
-      if(!is_number_token(token))
-        refuse(excerpt(e.name) + " " + std::to_string(item) + " holds '" + excerpt(token) + "', not a number");
-      return token;
-    };
-    for(const Ply_element& e : elements)
+    return Input_error("'" + name_ + "' is truncated: it ends in " + excerpt(e.name) + " " + std::to_string(item) +
+                       " of the " + std::to_string(e.count) + " its header announces");
+  }
+
+  /// The header up to end_header: the magic on the first line, the format on the second,
+  /// then the elements with their properties, comments and obj_info.
+  void read_header()
+  {
+    std::string line;
+    std::size_t line_number = 0;
+    bool ended = false;
+    while(std::getline(in_, line))
+    {
+      ++line_number;
+      std::istringstream ss(line);
+      if(line_number == 1)
+      {
+        std::string magic;
+        if(!(ss >> magic) || magic != "ply") throw Input_error("'" + name_ + "' is not a PLY file (no 'ply' magic)");
+        continue;
+      }
+      if(line_number == 2)
+      {
+        read_format_line(ss, line);
+        continue;
+      }
+      std::string keyword;
+      if(!(ss >> keyword)) refuse("empty line " + std::to_string(line_number) + " in the PLY header");
+      if(keyword == "end_header")
+      {
+        ended = true;
+        break;
+      }
+      if(keyword == "element")
+        read_element_line(ss, line);
+      else if(keyword == "property")
+        read_property_line(ss, line);
+      else if(keyword != "comment" && keyword != "obj_info")
+        refuse("unknown PLY header keyword '" + excerpt(keyword) + "'");
+    }
+    if(!ended) throw Input_error("'" + name_ + "' is truncated: its PLY header has no end_header line");
+    if(format_ < 0) refuse("the PLY header has no format line");
+  }
+
+  /// "format ascii|binary_little_endian|binary_big_endian VERSION".
+  void read_format_line(std::istringstream& ss, const std::string& line)
+  {
+    std::string tag, kind, version;
+    if(!(ss >> tag >> kind >> version) || tag != "format") refuse("malformed PLY format line '" + excerpt(line) + "'");
+    if(kind == "ascii") format_ = 0;
+    else if(kind == "binary_little_endian") format_ = 1;
+    else if(kind == "binary_big_endian") format_ = 2;
+    else refuse("unknown PLY format '" + excerpt(kind) + "'");
+  }
+
+  /// "element NAME COUNT", the count bounded by the file size (every element takes a byte).
+  void read_element_line(std::istringstream& ss, const std::string& line)
+  {
+    Ply_element e;
+    std::string count;
+    long long value = -1;
+    if(!(ss >> e.name >> count) || !parse_integer_token(count, value) || value < 0)
+      refuse("malformed PLY element line '" + excerpt(line) + "'");
+    e.count = (unsigned long long)value;
+    if(e.count > bytes_)
+      refuse("announces " + std::to_string(e.count) + " " + excerpt(e.name) + " elements but holds only " +
+             std::to_string(bytes_) + " bytes: truncated or corrupt header");
+    elements_.push_back(e);
+  }
+
+  /// "property TYPE NAME" or "property list LENGTH_TYPE TYPE NAME", of the last element.
+  void read_property_line(std::istringstream& ss, const std::string& line)
+  {
+    if(elements_.empty()) refuse("PLY property line before any element: '" + excerpt(line) + "'");
+    Ply_property p;
+    std::string type;
+    if(!(ss >> type)) refuse("malformed PLY property line '" + excerpt(line) + "'");
+    if(type == "list")
+    {
+      std::string size_type, value_type;
+      bool size_integral = false;
+      if(!(ss >> size_type >> value_type >> p.name)) refuse("malformed PLY property line '" + excerpt(line) + "'");
+      if(!ply_scalar_type(size_type, p.size_bytes, size_integral, p.size_signed) || !size_integral)
+        refuse("unsupported PLY list length type '" + excerpt(size_type) + "'");
+      if(!ply_scalar_type(value_type, p.bytes, p.integral, p.is_signed))
+        refuse("unsupported PLY property type '" + excerpt(value_type) + "'");
+      p.list = true;
+    }
+    else
+    {
+      if(!(ss >> p.name)) refuse("malformed PLY property line '" + excerpt(line) + "'");
+      if(!ply_scalar_type(type, p.bytes, p.integral, p.is_signed))
+        refuse("unsupported PLY property type '" + excerpt(type) + "'");
+    }
+    elements_.back().properties.push_back(p);
+  }
+
+  /// The vertices need floating-point x, y and z, the faces a list of 32-bit vertex indices.
+  void check_elements() const
+  {
+    bool have_vertices = false, have_faces = false;
+    for(const Ply_element& e : elements_)
+    {
+      if(e.name == "vertex" || e.name == "vertices")
+      {
+        for(const char* axis : {"x", "y", "z"})
+        {
+          auto it = std::find_if(e.properties.begin(), e.properties.end(),
+                                 [&](const Ply_property& p) { return p.name == axis; });
+          if(it == e.properties.end() || it->list || it->integral)
+            refuse(std::string("the PLY vertices have no floating-point '") + axis + "' property");
+        }
+        have_vertices = true;
+      }
+      if(e.name == "face" || e.name == "faces")
+      {
+        auto it = std::find_if(e.properties.begin(), e.properties.end(), [&](const Ply_property& p) {
+          return p.name == "vertex_indices" || p.name == "vertex_index";
+        });
+        if(it == e.properties.end() || !it->list || it->bytes != 4 || !it->integral)
+          refuse("the PLY faces have no 'vertex_indices' list of int or uint");
+        have_faces = true;
+      }
+    }
+    if(!have_vertices) refuse("the PLY file has no vertex element");
+    if(!have_faces) refuse("the PLY file has no face element");
+  }
+
+  /// ASCII: every token a plain number, so that CGAL's stream reads consume exactly one token
+  /// each, and an integer where the property is integral.
+  void check_ascii_body()
+  {
+    for(const Ply_element& e : elements_)
       for(unsigned long long item = 0; item < e.count; ++item)
         for(const Ply_property& p : e.properties)
         {
-          std::size_t values = 1;
-          if(p.list)
-          {
-            // Within the range of the length type, so that CGAL's read gives the same value.
-            long long n = -1;
-            const long long type_max = p.size_signed ? (1ll << (8 * p.size_bytes - 1)) - 1 : (1ll << (8 * p.size_bytes)) - 1;
-            if(!parse_integer_token(next(e, item), n) || n < 0 || n > type_max || (unsigned long long)n > bytes / 2)
-              refuse(excerpt(e.name) + " " + std::to_string(item) + " has an invalid list length '" + excerpt(token) + "'");
-            values = std::size_t(n);
-          }
+          const std::size_t values = p.list ? ascii_list_length(e, item, p) : 1;
           for(std::size_t k = 0; k < values; ++k)
           {
             long long v;
-            if(p.integral && !parse_integer_token(next(e, item), v))
-              refuse(excerpt(e.name) + " " + std::to_string(item) + " holds '" + excerpt(token) + "' for the integer property '" +
-                     excerpt(p.name) + "'");
-            if(!p.integral) next(e, item);
+            if(p.integral && !parse_integer_token(next_token(e, item), v))
+              refuse(excerpt(e.name) + " " + std::to_string(item) + " holds '" + excerpt(token_) +
+                     "' for the integer property '" + excerpt(p.name) + "'");
+            if(!p.integral) next_token(e, item);
           }
         }
   }
-  else
+
+  /// The next token of item `item` of `e`, which must be a number.
+  const std::string& next_token(const Ply_element& e, unsigned long long item)
   {
-    const std::streamoff start = in.tellg();
-    if(start < 0) throw Input_error("'" + name + "' is truncated: nothing after the PLY header");
-    std::size_t left = bytes - std::size_t(start);
-    const bool big_endian = format == 2;
-    char buffer[8];
-    auto skip = [&](std::size_t n, const Ply_element& e, unsigned long long item) {
-      if(n > left)
-        throw Input_error("'" + name + "' is truncated: it ends in " + excerpt(e.name) + " " + std::to_string(item) +
-                          " of the " + std::to_string(e.count) + " its header announces");
-      left -= n;
-    };
-    for(const Ply_element& e : elements)
+    if(!(in_ >> token_)) throw truncated(e, item);
+    if(!is_number_token(token_))
+      refuse(excerpt(e.name) + " " + std::to_string(item) + " holds '" + excerpt(token_) + "', not a number");
+    return token_;
+  }
+
+  /// A list length within the range of its type, so that CGAL's read gives the same value,
+  /// and bounded by the file size.
+  std::size_t ascii_list_length(const Ply_element& e, unsigned long long item, const Ply_property& p)
+  {
+    long long n = -1;
+    const long long type_max = p.size_signed ? (1ll << (8 * p.size_bytes - 1)) - 1 : (1ll << (8 * p.size_bytes)) - 1;
+    if(!parse_integer_token(next_token(e, item), n) || n < 0 || n > type_max || (unsigned long long)n > bytes_ / 2)
+      refuse(excerpt(e.name) + " " + std::to_string(item) + " has an invalid list length '" + excerpt(token_) + "'");
+    return std::size_t(n);
+  }
+
+  /// Binary: every value within the bytes left, every list length non-negative and its
+  /// values within the bytes left.
+  void check_binary_body()
+  {
+    const std::streamoff start = in_.tellg();
+    if(start < 0) throw Input_error("'" + name_ + "' is truncated: nothing after the PLY header");
+    left_ = bytes_ - std::size_t(start);
+    for(const Ply_element& e : elements_)
       for(unsigned long long item = 0; item < e.count; ++item)
         for(const Ply_property& p : e.properties)
         {
           if(!p.list)
           {
             skip(std::size_t(p.bytes), e, item);
-            in.seekg(p.bytes, std::ios::cur);
+            in_.seekg(p.bytes, std::ios::cur);
             continue;
           }
           skip(std::size_t(p.size_bytes), e, item);
-          in.read(buffer, p.size_bytes);
-          if(big_endian) std::reverse(buffer, buffer + p.size_bytes);
-          long long n = 0;
-          switch(p.size_bytes)
-          {
-          case 1: n = p.size_signed ? (long long)(std::int8_t)buffer[0] : (long long)(std::uint8_t)buffer[0]; break;
-          case 2: { std::int16_t s; std::uint16_t u; std::memcpy(&s, buffer, 2); std::memcpy(&u, buffer, 2);
-                    n = p.size_signed ? (long long)s : (long long)u; break; }
-          default: { std::int32_t s; std::uint32_t u; std::memcpy(&s, buffer, 4); std::memcpy(&u, buffer, 4);
-                     n = p.size_signed ? (long long)s : (long long)u; break; }
-          }
+          const long long n = binary_list_length(p);
           if(n < 0)
             refuse(excerpt(e.name) + " " + std::to_string(item) + " has an invalid list length " + std::to_string(n));
-          if((unsigned long long)n * (unsigned long long)p.bytes > left)
+          if((unsigned long long)n * (unsigned long long)p.bytes > left_)
             refuse(excerpt(e.name) + " " + std::to_string(item) + " has the list length " + std::to_string(n) +
-                   " but only " + std::to_string(left) + " bytes are left: truncated or corrupt");
+                   " but only " + std::to_string(left_) + " bytes are left: truncated or corrupt");
           skip(std::size_t(n) * std::size_t(p.bytes), e, item);
-          in.seekg(std::streamoff(n) * p.bytes, std::ios::cur);
+          in_.seekg(std::streamoff(n) * p.bytes, std::ios::cur);
         }
   }
-}
+
+  /// Counts `n` bytes of item `item` of `e` off the bytes left.
+  void skip(std::size_t n, const Ply_element& e, unsigned long long item)
+  {
+    if(n > left_) throw truncated(e, item);
+    left_ -= n;
+  }
+
+  /// Reads the length of list property `p` in the file's byte order.
+  long long binary_list_length(const Ply_property& p)
+  {
+    in_.read(buffer_, p.size_bytes);
+    if(format_ == 2) std::reverse(buffer_, buffer_ + p.size_bytes);
+    switch(p.size_bytes)
+    {
+    case 1: return p.size_signed ? (long long)(std::int8_t)buffer_[0] : (long long)(std::uint8_t)buffer_[0];
+    case 2: { std::int16_t s; std::uint16_t u; std::memcpy(&s, buffer_, 2); std::memcpy(&u, buffer_, 2);
+              return p.size_signed ? (long long)s : (long long)u; }
+    default: { std::int32_t s; std::uint32_t u; std::memcpy(&s, buffer_, 4); std::memcpy(&u, buffer_, 4);
+               return p.size_signed ? (long long)s : (long long)u; }
+    }
+  }
+
+  std::istream& in_;
+  const std::string& name_;
+  const std::size_t bytes_;
+  std::vector<Ply_element> elements_;
+  int format_ = -1;     // 0 ascii, 1 little endian, 2 big endian
+  std::string token_;   // the last token read of an ASCII body
+  std::size_t left_ = 0; // bytes of a binary body not yet walked
+  char buffer_[8] = {};  // the last list length read of a binary body
+};
 
 // ---------------------------------------------------------------------------------------
 // OBJ: no counts to bound, but CGAL's reader stops a face at the first token it cannot read
@@ -715,7 +828,7 @@ inline void read_soup(const std::string& content, const std::string& format, con
       if(read_plain_off(content, points, polygons)) return;
       {
         std::istringstream scan(content);
-        prescan_off(scan, name, content.size());
+        Off_prescan(scan, name, content.size()).run();
       }
       std::istringstream in(content);
       ok = CGAL::IO::read_OFF(in, points, polygons);
@@ -724,7 +837,7 @@ inline void read_soup(const std::string& content, const std::string& format, con
     {
       {
         std::istringstream scan(content, std::ios::in | std::ios::binary);
-        prescan_ply(scan, name, content.size());
+        Ply_prescan(scan, name, content.size()).run();
       }
       std::istringstream in(content, std::ios::in | std::ios::binary);
       ok = CGAL::IO::read_PLY(in, points, polygons);
@@ -819,176 +932,294 @@ inline bool build_mesh(const std::vector<Point_3>& points, const std::vector<Pol
   return true;
 }
 
-} // namespace internal
-
-
-/// Parses and checks a mesh given as the content of a file; `name` is used in messages,
-/// `format` is "off", "obj" or "ply". Throws Input_error when qiso cannot take it.
-inline Input_mesh parse_input_mesh(const std::string& content, const std::string& format, const std::string& name,
-                                   const Input_limits& limits = Input_limits())
+/// The connected components of the faces of `mesh`, across its edges.
+inline std::size_t count_components(const Mesh& mesh)
 {
-  namespace PMP = CGAL::Polygon_mesh_processing;
-  using internal::Polygon;
-  Input_mesh result;
-  result.path = name;
-  result.format = format;
-  const std::string at = "'" + name + "'";
-  if(content.empty()) throw Input_error(at + " is empty");
-  if(content.find_first_not_of(" \t\r\n") == std::string::npos) throw Input_error(at + " holds only white space");
-
-  std::vector<Point_3> points;
-  std::vector<Polygon> polygons;
-  internal::read_soup(content, format, name, points, polygons);
-  result.file_vertices = points.size();
-  result.file_faces = polygons.size();
-  if(points.empty()) throw Input_error(at + " has no vertices");
-  if(polygons.empty()) throw Input_error(at + " has no faces");
-
-  // Coordinates.
-  for(std::size_t i = 0; i < points.size(); ++i)
+  std::vector<int> component(mesh.number_of_faces(), -1);
+  int components = 0;
+  for(auto f0 : faces(mesh))
   {
-    if(!internal::is_finite(points[i]))
-      throw Input_error(at + ": vertex " + std::to_string(i) + " has a non-finite coordinate (NaN or infinity)");
-    for(int c = 0; c < 3; ++c)
-      if(std::abs(points[i][c]) > limits.max_abs_coordinate)
+    if(component[f0] >= 0) continue;
+    std::vector<Mesh::Face_index> stack{f0};
+    component[f0] = components;
+    while(!stack.empty())
+    {
+      auto f = stack.back();
+      stack.pop_back();
+      for(auto h : CGAL::halfedges_around_face(mesh.halfedge(f), mesh))
       {
-        std::ostringstream value;
-        value << points[i][c];
-        throw Input_error(at + ": vertex " + std::to_string(i) + " has the coordinate " + value.str() +
-                          ", beyond the supported magnitude of 1e100");
+        auto g = mesh.face(mesh.opposite(h));
+        if(g != Mesh::null_face() && component[g] < 0)
+        {
+          component[g] = components;
+          stack.push_back(g);
+        }
       }
+    }
+    ++components;
+  }
+  return std::size_t(components);
+}
+
+/// The closed chains of border halfedges of `mesh`.
+inline std::size_t count_boundary_loops(const Mesh& mesh)
+{
+  std::size_t loops = 0;
+  std::vector<char> seen(mesh.number_of_halfedges(), 0);
+  for(auto h : halfedges(mesh))
+  {
+    if(!mesh.is_border(h) || seen[h]) continue;
+    ++loops;
+    for(auto g : CGAL::halfedges_around_face(h, mesh)) seen[g] = 1;
+  }
+  return loops;
+}
+
+inline long long euler_characteristic(const Mesh& mesh)
+{
+  return (long long)mesh.number_of_vertices() - (long long)mesh.number_of_edges() + (long long)mesh.number_of_faces();
+}
+
+/// The steps of parse_input_mesh(), in the order run() takes them: the file's soup is read
+/// and checked, exact duplicate vertices are merged, the soup is checked to be a manifold
+/// and oriented, then the mesh is built, checked to be a disk, triangulated and rid of its
+/// zero-area triangles. Each step refuses with an Input_error naming what it found.
+class Input_mesh_parser
+{
+public:
+  Input_mesh_parser(const std::string& content, const std::string& format, const std::string& name,
+                    const Input_limits& limits, Input_mesh& result)
+    : content_(content), format_(format), name_(name), at_("'" + name + "'"), limits_(limits), result_(result),
+      mesh_(result.mesh)
+  {}
+
+  void run()
+  {
+    result_.path = name_;
+    result_.format = format_;
+    check_content();
+    read_file_soup();
+    check_coordinates();
+    check_file_faces();
+    merge_duplicate_vertices();
+    map_faces_to_mesh_vertices();
+    check_vertices_referenced();
+    // The sides of the polygons as edges, kept only for the manifold checks and the orientation.
+    {
+      const std::vector<Edge_use> uses = sorted_edge_uses();
+      check_manifold_edges(uses);
+      check_manifold_vertices();
+      orient_faces(uses);
+    }
+    build_polygon_mesh();
+    check_disk_topology();
+    check_extent();
+    triangulate_polygons();
+    repair_degenerate_faces();
   }
 
-  // Faces as written in the file.
-  for(std::size_t f = 0; f < polygons.size(); ++f)
+private:
+  /// One side of a polygon as an undirected edge a < b; `forward` when the polygon runs from a to b.
+  struct Edge_use
   {
-    const Polygon& poly = polygons[f];
-    if(poly.size() < 3)
-      throw Input_error(at + ": face " + std::to_string(f) + " has " + std::to_string(poly.size()) +
-                        " vertices (at least 3 needed)");
-    for(std::size_t k = 0; k < poly.size(); ++k)
+    std::size_t a, b, polygon;
+    bool forward;
+  };
+
+  /// Mesh vertex `m` as the messages name it: its first file vertex.
+  std::string file_vertex(std::size_t m) const { return std::to_string(result_.file_vertex_of_mesh_vertex[m]); }
+
+  /// An empty file and one of white space only are named as such, before a reader sees them.
+  void check_content() const
+  {
+    if(content_.empty()) throw Input_error(at_ + " is empty");
+    if(content_.find_first_not_of(" \t\r\n") == std::string::npos) throw Input_error(at_ + " holds only white space");
+  }
+
+  /// The polygon soup as the file has it; its counts go to the report.
+  void read_file_soup()
+  {
+    read_soup(content_, format_, name_, points_, polygons_);
+    result_.file_vertices = points_.size();
+    result_.file_faces = polygons_.size();
+    if(points_.empty()) throw Input_error(at_ + " has no vertices");
+    if(polygons_.empty()) throw Input_error(at_ + " has no faces");
+  }
+
+  /// Finite coordinates within the supported magnitude, so that the later stages stay far
+  /// from overflow.
+  void check_coordinates() const
+  {
+    for(std::size_t i = 0; i < points_.size(); ++i)
     {
-      if(poly[k] >= points.size())
-        throw Input_error(at + ": face " + std::to_string(f) + " refers to vertex " +
-                          std::to_string((long long)poly[k]) + ", but the vertices are numbered 0 to " +
-                          std::to_string(points.size()) + " - 1");
-      for(std::size_t l = k + 1; l < poly.size(); ++l)
-        if(poly[k] == poly[l])
-          throw Input_error(at + ": face " + std::to_string(f) + " uses vertex " + std::to_string(poly[k]) + " twice");
+      if(!internal::is_finite(points_[i]))
+        throw Input_error(at_ + ": vertex " + std::to_string(i) + " has a non-finite coordinate (NaN or infinity)");
+      for(int c = 0; c < 3; ++c)
+        if(std::abs(points_[i][c]) > limits_.max_abs_coordinate)
+        {
+          std::ostringstream value;
+          value << points_[i][c];
+          throw Input_error(at_ + ": vertex " + std::to_string(i) + " has the coordinate " + value.str() +
+                            ", beyond the supported magnitude of 1e100");
+        }
     }
   }
 
-  // Merge exact duplicates into their first occurrence; drop faces that collapse.
-  const std::vector<std::size_t> representative = internal::duplicate_representatives(points);
-  std::vector<std::size_t> mesh_index(points.size(), std::size_t(-1));
-  for(std::size_t i = 0; i < points.size(); ++i)
-    if(representative[i] == i)
-    {
-      mesh_index[i] = result.file_vertex_of_mesh_vertex.size();
-      result.file_vertex_of_mesh_vertex.push_back(i);
-    }
-  result.repairs.merged_vertices = points.size() - result.file_vertex_of_mesh_vertex.size();
-  result.mesh_vertex_of_file_vertex.resize(points.size());
-  for(std::size_t i = 0; i < points.size(); ++i) result.mesh_vertex_of_file_vertex[i] = mesh_index[representative[i]];
-  std::vector<Point_3> mesh_points;
-  mesh_points.reserve(result.file_vertex_of_mesh_vertex.size());
-  for(std::size_t i : result.file_vertex_of_mesh_vertex) mesh_points.push_back(points[i]);
-  std::vector<std::size_t> polygon_file_face; // file face of each kept polygon
-  std::vector<Polygon> soup;
-  soup.reserve(polygons.size());
-  for(std::size_t f = 0; f < polygons.size(); ++f)
+  /// The faces as written in the file: at least three vertices, each a vertex of the file,
+  /// none twice.
+  void check_file_faces() const
   {
-    Polygon poly;
-    for(std::size_t v : polygons[f])
+    for(std::size_t f = 0; f < polygons_.size(); ++f)
     {
-      const std::size_t m = result.mesh_vertex_of_file_vertex[v];
-      if(poly.empty() || poly.back() != m) poly.push_back(m);
+      const Polygon& poly = polygons_[f];
+      if(poly.size() < 3)
+        throw Input_error(at_ + ": face " + std::to_string(f) + " has " + std::to_string(poly.size()) +
+                          " vertices (at least 3 needed)");
+      for(std::size_t k = 0; k < poly.size(); ++k)
+      {
+        if(poly[k] >= points_.size())
+          throw Input_error(at_ + ": face " + std::to_string(f) + " refers to vertex " +
+                            std::to_string((long long)poly[k]) + ", but the vertices are numbered 0 to " +
+                            std::to_string(points_.size()) + " - 1");
+        for(std::size_t l = k + 1; l < poly.size(); ++l)
+          if(poly[k] == poly[l])
+            throw Input_error(at_ + ": face " + std::to_string(f) + " uses vertex " + std::to_string(poly[k]) +
+                              " twice");
+      }
     }
-    while(poly.size() > 1 && poly.front() == poly.back()) poly.pop_back();
-    if(poly.size() < 3)
-    {
-      ++result.repairs.collapsed_faces;
-      continue;
-    }
-    for(std::size_t k = 0; k < poly.size(); ++k)
-      for(std::size_t l = k + 1; l < poly.size(); ++l)
-        if(poly[k] == poly[l])
-          throw Input_error(at + ": face " + std::to_string(f) + " touches itself at vertex " +
-                            std::to_string(result.file_vertex_of_mesh_vertex[poly[k]]) +
-                            " (two of its corners are at the same position)");
-    soup.push_back(std::move(poly));
-    polygon_file_face.push_back(f);
   }
-  if(soup.empty()) throw Input_error(at + " has no face of non-zero size (all faces collapse to points or segments)");
-  auto file_vertex = [&](std::size_t m) { return std::to_string(result.file_vertex_of_mesh_vertex[m]); };
+
+  /// Exact duplicate vertices merge into their first occurrence: one mesh vertex per class,
+  /// in the file order of the first members, and the maps between file and mesh vertices.
+  void merge_duplicate_vertices()
   {
-    std::vector<char> used(mesh_points.size(), 0);
-    for(const Polygon& poly : soup)
+    const std::vector<std::size_t> representative = duplicate_representatives(points_);
+    std::vector<std::size_t> mesh_index(points_.size(), std::size_t(-1));
+    for(std::size_t i = 0; i < points_.size(); ++i)
+      if(representative[i] == i)
+      {
+        mesh_index[i] = result_.file_vertex_of_mesh_vertex.size();
+        result_.file_vertex_of_mesh_vertex.push_back(i);
+      }
+    result_.repairs.merged_vertices = points_.size() - result_.file_vertex_of_mesh_vertex.size();
+    result_.mesh_vertex_of_file_vertex.resize(points_.size());
+    for(std::size_t i = 0; i < points_.size(); ++i)
+      result_.mesh_vertex_of_file_vertex[i] = mesh_index[representative[i]];
+    mesh_points_.reserve(result_.file_vertex_of_mesh_vertex.size());
+    for(std::size_t i : result_.file_vertex_of_mesh_vertex) mesh_points_.push_back(points_[i]);
+  }
+
+  /// The faces on the mesh vertices: the corners a merge made equal become one, a face left
+  /// with fewer than three vertices is dropped (a repair), and one that still meets itself
+  /// is refused.
+  void map_faces_to_mesh_vertices()
+  {
+    soup_.reserve(polygons_.size());
+    for(std::size_t f = 0; f < polygons_.size(); ++f)
+    {
+      Polygon poly;
+      for(std::size_t v : polygons_[f])
+      {
+        const std::size_t m = result_.mesh_vertex_of_file_vertex[v];
+        if(poly.empty() || poly.back() != m) poly.push_back(m);
+      }
+      while(poly.size() > 1 && poly.front() == poly.back()) poly.pop_back();
+      if(poly.size() < 3)
+      {
+        ++result_.repairs.collapsed_faces;
+        continue;
+      }
+      for(std::size_t k = 0; k < poly.size(); ++k)
+        for(std::size_t l = k + 1; l < poly.size(); ++l)
+          if(poly[k] == poly[l])
+            throw Input_error(at_ + ": face " + std::to_string(f) + " touches itself at vertex " +
+                              file_vertex(poly[k]) + " (two of its corners are at the same position)");
+      soup_.push_back(std::move(poly));
+      polygon_file_face_.push_back(f);
+    }
+    if(soup_.empty())
+      throw Input_error(at_ + " has no face of non-zero size (all faces collapse to points or segments)");
+  }
+
+  /// Every vertex belongs to a face: the outputs list the file's vertices, and a vertex of
+  /// no face would have no values there.
+  void check_vertices_referenced() const
+  {
+    std::vector<char> used(mesh_points_.size(), 0);
+    for(const Polygon& poly : soup_)
       for(std::size_t v : poly) used[v] = 1;
     std::size_t unused = std::size_t(std::count(used.begin(), used.end(), 0));
     if(unused > 0)
     {
       const std::size_t first = std::size_t(std::find(used.begin(), used.end(), 0) - used.begin());
-      throw Input_error(at + ": vertex " + file_vertex(first) + " belongs to no face" +
+      throw Input_error(at_ + ": vertex " + file_vertex(first) + " belongs to no face" +
                         (unused > 1 ? " (" + std::to_string(unused) + " such vertices)" : std::string()) +
                         "; remove unreferenced vertices");
     }
   }
 
-  // Edges: at most two faces each. Sorted undirected edges (a < b, face, forward?).
+  /// The sides of all polygons as undirected edges, sorted by (a, b, polygon): bucketed by a
+  /// (in polygon order), then each small bucket sorted by b; a sort of all the uses at once
+  /// costs several times more.
+  std::vector<Edge_use> sorted_edge_uses() const
   {
-    struct Edge_use
-    {
-      std::size_t a, b, polygon;
-      bool forward;
-    };
-    // Sorted by (a, b, polygon): bucketed by a (in polygon order), then each small bucket
-    // sorted by b; a sort of all the uses at once costs several times more.
-    std::vector<std::size_t> bucket_start(mesh_points.size() + 1, 0);
-    for(const Polygon& poly : soup)
+    std::vector<std::size_t> bucket_start(mesh_points_.size() + 1, 0);
+    for(const Polygon& poly : soup_)
       for(std::size_t k = 0; k < poly.size(); ++k) ++bucket_start[std::min(poly[k], poly[(k + 1) % poly.size()]) + 1];
-    for(std::size_t v = 0; v < mesh_points.size(); ++v) bucket_start[v + 1] += bucket_start[v];
+    for(std::size_t v = 0; v < mesh_points_.size(); ++v) bucket_start[v + 1] += bucket_start[v];
     std::vector<Edge_use> uses(bucket_start.back());
     {
       std::vector<std::size_t> fill(bucket_start.begin(), bucket_start.end() - 1);
-      for(std::size_t f = 0; f < soup.size(); ++f)
-        for(std::size_t k = 0; k < soup[f].size(); ++k)
+      for(std::size_t f = 0; f < soup_.size(); ++f)
+        for(std::size_t k = 0; k < soup_[f].size(); ++k)
         {
-          const std::size_t a = soup[f][k], b = soup[f][(k + 1) % soup[f].size()];
+          const std::size_t a = soup_[f][k], b = soup_[f][(k + 1) % soup_[f].size()];
           uses[fill[std::min(a, b)]++] = {std::min(a, b), std::max(a, b), f, a < b};
         }
     }
-    for(std::size_t v = 0; v < mesh_points.size(); ++v)
+    for(std::size_t v = 0; v < mesh_points_.size(); ++v)
       std::sort(uses.begin() + std::ptrdiff_t(bucket_start[v]), uses.begin() + std::ptrdiff_t(bucket_start[v + 1]),
-                [](const Edge_use& x, const Edge_use& y) { return std::tie(x.b, x.polygon) < std::tie(y.b, y.polygon); });
+                [](const Edge_use& x, const Edge_use& y) {
+                  return std::tie(x.b, x.polygon) < std::tie(y.b, y.polygon);
+                });
+    return uses;
+  }
+
+  /// An edge belongs to at most two faces.
+  void check_manifold_edges(const std::vector<Edge_use>& uses) const
+  {
     for(std::size_t i = 0; i < uses.size();)
     {
       std::size_t j = i;
       while(j < uses.size() && uses[j].a == uses[i].a && uses[j].b == uses[i].b) ++j;
       if(j - i > 2)
-        throw Input_error(at + ": edge (" + file_vertex(uses[i].a) + ", " + file_vertex(uses[i].b) + ") is shared by " +
-                          std::to_string(j - i) + " faces (non-manifold edge), the first of them face " +
-                          std::to_string(polygon_file_face[uses[i].polygon]));
+        throw Input_error(at_ + ": edge (" + file_vertex(uses[i].a) + ", " + file_vertex(uses[i].b) +
+                          ") is shared by " + std::to_string(j - i) +
+                          " faces (non-manifold edge), the first of them face " +
+                          std::to_string(polygon_file_face_[uses[i].polygon]));
       i = j;
     }
+  }
 
-    // Vertices: the faces around a vertex must form one fan. The corners at v link its
-    // neighbours (previous and next corner vertex); one fan = one connected link.
+  /// The faces around a vertex form one fan. The corners at v link its neighbours (previous
+  /// and next corner vertex); one fan = one connected link.
+  void check_manifold_vertices() const
+  {
     // The links, compressed by vertex: the corners at v are link[link_start[v] .. link_start[v + 1]).
-    std::vector<std::size_t> link_start(mesh_points.size() + 1, 0);
-    for(const Polygon& poly : soup)
+    std::vector<std::size_t> link_start(mesh_points_.size() + 1, 0);
+    for(const Polygon& poly : soup_)
       for(std::size_t v : poly) ++link_start[v + 1];
-    for(std::size_t v = 0; v < mesh_points.size(); ++v) link_start[v + 1] += link_start[v];
+    for(std::size_t v = 0; v < mesh_points_.size(); ++v) link_start[v + 1] += link_start[v];
     std::vector<std::pair<std::size_t, std::size_t>> link(link_start.back());
     {
       std::vector<std::size_t> fill(link_start.begin(), link_start.end() - 1);
-      for(const Polygon& poly : soup)
+      for(const Polygon& poly : soup_)
         for(std::size_t k = 0; k < poly.size(); ++k)
           link[fill[poly[k]]++] = {poly[(k + poly.size() - 1) % poly.size()], poly[(k + 1) % poly.size()]};
     }
     CGAL::Quasiisothermic_layout::internal::Union_find fans_of_vertex;
     std::vector<std::size_t> neighbours;
-    for(std::size_t v = 0; v < mesh_points.size(); ++v)
+    for(std::size_t v = 0; v < mesh_points_.size(); ++v)
     {
       const auto corners_begin = link.begin() + std::ptrdiff_t(link_start[v]);
       const auto corners_end = link.begin() + std::ptrdiff_t(link_start[v + 1]);
@@ -1008,183 +1239,188 @@ inline Input_mesh parse_input_mesh(const std::string& content, const std::string
       for(auto c = corners_begin; c != corners_end; ++c)
         if(fans_of_vertex.unite(int(local(c->first)), int(local(c->second)))) --fans;
       if(fans > 1)
-        throw Input_error(at + ": vertex " + file_vertex(v) + " is non-manifold (its faces form " +
+        throw Input_error(at_ + ": vertex " + file_vertex(v) + " is non-manifold (its faces form " +
                           std::to_string(fans) + " fans that meet only at the vertex)");
     }
+  }
 
-    // Orientation: flip faces into agreement with their neighbours, keeping the
-    // orientation of the majority.
+  /// Faces that run along an edge the same way as their neighbour are flipped into agreement
+  /// (a repair), keeping the orientation of the majority.
+  void orient_faces(const std::vector<Edge_use>& uses)
+  {
     bool consistent = true;
     for(std::size_t i = 0; i + 1 < uses.size() && consistent; ++i)
       if(uses[i].a == uses[i + 1].a && uses[i].b == uses[i + 1].b && uses[i].forward == uses[i + 1].forward)
         consistent = false;
-    if(!consistent)
+    if(consistent) return;
+    std::vector<Polygon> original = soup_;
+    const std::size_t point_count = mesh_points_.size();
+    if(!CGAL::Polygon_mesh_processing::orient_polygon_soup(mesh_points_, soup_) || mesh_points_.size() != point_count)
+      throw Input_error(at_ + ": the faces cannot be oriented consistently (the surface is non-orientable)");
+    std::vector<char> flipped(soup_.size(), 0);
+    for(std::size_t f = 0; f < soup_.size(); ++f) flipped[f] = soup_[f] != original[f];
+    std::size_t count = std::size_t(std::count(flipped.begin(), flipped.end(), 1));
+    if(2 * count > soup_.size())
     {
-      std::vector<Polygon> original = soup;
-      const std::size_t point_count = mesh_points.size();
-      if(!PMP::orient_polygon_soup(mesh_points, soup) || mesh_points.size() != point_count)
-        throw Input_error(at + ": the faces cannot be oriented consistently (the surface is non-orientable)");
-      std::vector<char> flipped(soup.size(), 0);
-      for(std::size_t f = 0; f < soup.size(); ++f) flipped[f] = soup[f] != original[f];
-      std::size_t count = std::size_t(std::count(flipped.begin(), flipped.end(), 1));
-      if(2 * count > soup.size())
-      {
-        for(Polygon& poly : soup) std::reverse(poly.begin(), poly.end());
-        count = soup.size() - count;
-      }
-      result.repairs.reoriented_faces = count;
+      for(Polygon& poly : soup_) std::reverse(poly.begin(), poly.end());
+      count = soup_.size() - count;
     }
+    result_.repairs.reoriented_faces = count;
   }
-  Mesh& mesh = result.mesh;
-  if(!internal::build_mesh(mesh_points, soup, mesh))
-    throw Input_error(at + ": the faces do not form a manifold polygon mesh");
-  if(mesh.number_of_vertices() != mesh_points.size() || mesh.number_of_faces() != soup.size())
-    throw Input_error(at + ": could not build a polygon mesh from the faces");
 
-  // Topology: one component, one boundary loop, genus 0.
+  /// The polygon mesh of the checked soup, with every vertex and face of it.
+  void build_polygon_mesh()
   {
-    std::vector<int> component(mesh.number_of_faces(), -1);
-    int components = 0;
-    for(auto f0 : faces(mesh))
-    {
-      if(component[f0] >= 0) continue;
-      std::vector<Mesh::Face_index> stack{f0};
-      component[f0] = components;
-      while(!stack.empty())
-      {
-        auto f = stack.back();
-        stack.pop_back();
-        for(auto h : CGAL::halfedges_around_face(mesh.halfedge(f), mesh))
-        {
-          auto g = mesh.face(mesh.opposite(h));
-          if(g != Mesh::null_face() && component[g] < 0)
-          {
-            component[g] = components;
-            stack.push_back(g);
-          }
-        }
-      }
-      ++components;
-    }
-    std::size_t loops = 0;
-    std::vector<char> seen(mesh.number_of_halfedges(), 0);
-    for(auto h : halfedges(mesh))
-    {
-      if(!mesh.is_border(h) || seen[h]) continue;
-      ++loops;
-      for(auto g : CGAL::halfedges_around_face(h, mesh)) seen[g] = 1;
-    }
-    const long long chi =
-      (long long)mesh.number_of_vertices() - (long long)mesh.number_of_edges() + (long long)mesh.number_of_faces();
+    if(!internal::build_mesh(mesh_points_, soup_, mesh_))
+      throw Input_error(at_ + ": the faces do not form a manifold polygon mesh");
+    if(mesh_.number_of_vertices() != mesh_points_.size() || mesh_.number_of_faces() != soup_.size())
+      throw Input_error(at_ + ": could not build a polygon mesh from the faces");
+  }
+
+  /// One component, one boundary loop, genus 0: the disk the method needs.
+  void check_disk_topology() const
+  {
+    const std::size_t components = count_components(mesh_);
+    const std::size_t loops = count_boundary_loops(mesh_);
+    const long long chi = euler_characteristic(mesh_);
     if(components > 1)
-      throw Input_error(at + " has " + std::to_string(components) + " connected components; the method needs one disk");
+      throw Input_error(at_ + " has " + std::to_string(components) +
+                        " connected components; the method needs one disk");
     if(loops == 0)
-      throw Input_error(at + " is a closed surface (no boundary, Euler characteristic " + std::to_string(chi) +
+      throw Input_error(at_ + " is a closed surface (no boundary, Euler characteristic " + std::to_string(chi) +
                         ", genus " + std::to_string((2 - chi) / 2) + "); the method needs a disk");
     const long long genus = (2 - (long long)loops - chi) / 2;
     if(loops > 1 || genus != 0)
-      throw Input_error(at + " is not a disk: " + std::to_string(loops) + " boundary loop" + (loops > 1 ? "s" : "") +
+      throw Input_error(at_ + " is not a disk: " + std::to_string(loops) + " boundary loop" + (loops > 1 ? "s" : "") +
                         ", genus " + std::to_string(genus) + "; the method needs one boundary loop and genus 0");
   }
 
-  // Extent.
+  /// A bounding box diagonal of at least the minimal extent, far from underflow.
+  void check_extent() const
   {
-    const auto box = CGAL::bbox_3(mesh.points().begin(), mesh.points().end());
+    const auto box = CGAL::bbox_3(mesh_.points().begin(), mesh_.points().end());
     const double diagonal = std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
                                       CGAL::square(box.zmax() - box.zmin()));
-    if(!(diagonal >= limits.min_extent))
+    if(!(diagonal >= limits_.min_extent))
     {
       std::ostringstream value;
       value << diagonal;
-      throw Input_error(at + " is too small: its bounding box diagonal is " + value.str() +
+      throw Input_error(at_ + " is too small: its bounding box diagonal is " + value.str() +
                         " (at least 1e-100 needed)");
     }
   }
 
-  for(auto f : faces(mesh))
-    if(mesh.degree(f) > 3) ++result.repairs.triangulated_polygons;
-  result.triangulated_faces = result.repairs.triangulated_polygons;
-  if(result.repairs.triangulated_polygons > 0 && !PMP::triangulate_faces(mesh))
-    throw Input_error(at + ": a polygon face could not be triangulated");
-  // Where the triangulation falls back to filling the polygon as a hole it removes the face
-  // and recycles its elements: nothing is left removed, but the mesh is marked as holding
-  // garbage until it is collected (which keeps the vertex indices, no vertex being removed).
-  if(mesh.has_garbage())
+  /// Faces with more than three sides are triangulated (a repair), keeping every vertex.
+  void triangulate_polygons()
   {
-    if(mesh.number_of_removed_vertices() != 0)
-      throw Input_error(at + ": the triangulation of a polygon face removed a vertex");
-    mesh.collect_garbage();
+    for(auto f : faces(mesh_))
+      if(mesh_.degree(f) > 3) ++result_.repairs.triangulated_polygons;
+    result_.triangulated_faces = result_.repairs.triangulated_polygons;
+    if(result_.repairs.triangulated_polygons > 0 && !CGAL::Polygon_mesh_processing::triangulate_faces(mesh_))
+      throw Input_error(at_ + ": a polygon face could not be triangulated");
+    // Where the triangulation falls back to filling the polygon as a hole it removes the face
+    // and recycles its elements: nothing is left removed, but the mesh is marked as holding
+    // garbage until it is collected (which keeps the vertex indices, no vertex being removed).
+    if(mesh_.has_garbage())
+    {
+      if(mesh_.number_of_removed_vertices() != 0)
+        throw Input_error(at_ + ": the triangulation of a polygon face removed a vertex");
+      mesh_.collect_garbage();
+    }
   }
 
-  // Zero-area triangles (collinear corners, decided exactly).
-  auto is_degenerate = [&](Mesh::Face_index f) {
-    auto h = mesh.halfedge(f);
-    return CGAL::collinear(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)),
-                           mesh.point(mesh.target(mesh.next(h))));
-  };
-  std::size_t degenerate = 0;
-  Mesh::Face_index first_degenerate;
-  for(auto f : faces(mesh))
-    if(is_degenerate(f) && degenerate++ == 0) first_degenerate = f;
-  if(degenerate > 0)
+  /// A zero-area triangle: collinear corners, decided exactly.
+  bool is_degenerate(Mesh::Face_index f) const
   {
-    auto corner_list = [&](Mesh::Face_index f) {
-      std::vector<std::size_t> corners;
-      for(auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh))
-        corners.push_back(result.file_vertex_of_mesh_vertex[std::size_t(v)]);
-      std::rotate(corners.begin(), std::min_element(corners.begin(), corners.end()), corners.end());
-      std::string s;
-      for(std::size_t c : corners) s += (s.empty() ? "" : ", ") + std::to_string(c);
-      return s;
-    };
-    const std::string refusal = at + ": " + std::to_string(degenerate) + " zero-area triangle" +
+    auto h = mesh_.halfedge(f);
+    return CGAL::collinear(mesh_.point(mesh_.source(h)), mesh_.point(mesh_.target(h)),
+                           mesh_.point(mesh_.target(mesh_.next(h))));
+  }
+
+  /// The file vertices of the corners of `f`, from the smallest, for messages.
+  std::string corner_list(Mesh::Face_index f) const
+  {
+    std::vector<std::size_t> corners;
+    for(auto v : CGAL::vertices_around_face(mesh_.halfedge(f), mesh_))
+      corners.push_back(result_.file_vertex_of_mesh_vertex[std::size_t(v)]);
+    std::rotate(corners.begin(), std::min_element(corners.begin(), corners.end()), corners.end());
+    std::string s;
+    for(std::size_t c : corners) s += (s.empty() ? "" : ", ") + std::to_string(c);
+    return s;
+  }
+
+  /// Zero-area triangles are removed by CGAL's edge flips and boundary cuts (a repair) when
+  /// that keeps every vertex and the disk; otherwise the first of them is named.
+  void repair_degenerate_faces()
+  {
+    std::size_t degenerate = 0;
+    Mesh::Face_index first_degenerate;
+    for(auto f : faces(mesh_))
+      if(is_degenerate(f) && degenerate++ == 0) first_degenerate = f;
+    if(degenerate == 0) return;
+    const std::string refusal = at_ + ": " + std::to_string(degenerate) + " zero-area triangle" +
                                 (degenerate > 1 ? "s" : "") + ", the first with corners (" +
                                 corner_list(first_degenerate) + ")";
-    const std::size_t vertex_count = mesh.number_of_vertices();
+    const std::size_t vertex_count = mesh_.number_of_vertices();
     bool repaired = false;
     try
     {
-      repaired = PMP::remove_degenerate_faces(mesh);
+      repaired = CGAL::Polygon_mesh_processing::remove_degenerate_faces(mesh_);
     }
     catch(const std::exception&)
     {
       repaired = false;
     }
-    if(repaired)
-    {
-      // Accept only a repair that keeps every vertex, a valid triangulated disk and no
-      // zero-area triangle.
-      if(mesh.number_of_removed_vertices() != 0 || mesh.number_of_vertices() != vertex_count) repaired = false;
-      if(repaired && (!mesh.is_valid(false) || !CGAL::is_triangle_mesh(mesh))) repaired = false;
-      if(repaired)
-      {
-        mesh.collect_garbage();
-        std::size_t loops = 0;
-        std::vector<char> seen(mesh.number_of_halfedges(), 0);
-        for(auto h : halfedges(mesh))
-        {
-          if(!mesh.is_border(h) || seen[h]) continue;
-          ++loops;
-          for(auto g : CGAL::halfedges_around_face(h, mesh)) seen[g] = 1;
-        }
-        const long long chi = (long long)mesh.number_of_vertices() - (long long)mesh.number_of_edges() +
-                              (long long)mesh.number_of_faces();
-        if(loops != 1 || chi != 1) repaired = false;
-        for(auto v : mesh.vertices())
-        {
-          if(mesh.is_isolated(v)) repaired = false;
-          // A vertex with two boundary passes would be non-manifold.
-          std::size_t border_out = 0;
-          for(auto h : CGAL::halfedges_around_source(v, mesh)) border_out += mesh.is_border(h) ? 1 : 0;
-          if(border_out > 1) repaired = false;
-        }
-        for(auto f : faces(mesh))
-          if(repaired && is_degenerate(f)) repaired = false;
-      }
-    }
-    if(!repaired) throw Input_error(refusal + "; it cannot be repaired without removing vertices");
-    result.repairs.repaired_degenerate_faces = degenerate;
+    if(!repaired || !degenerate_repair_kept_disk(vertex_count))
+      throw Input_error(refusal + "; it cannot be repaired without removing vertices");
+    result_.repairs.repaired_degenerate_faces = degenerate;
   }
+
+  /// Whether the removal of the zero-area triangles left every one of the `vertex_count`
+  /// vertices, a valid triangulated disk, no vertex with two boundary passes and no
+  /// zero-area triangle. Collects the garbage of the removal.
+  bool degenerate_repair_kept_disk(std::size_t vertex_count)
+  {
+    if(mesh_.number_of_removed_vertices() != 0 || mesh_.number_of_vertices() != vertex_count) return false;
+    if(!mesh_.is_valid(false) || !CGAL::is_triangle_mesh(mesh_)) return false;
+    mesh_.collect_garbage();
+    if(count_boundary_loops(mesh_) != 1 || euler_characteristic(mesh_) != 1) return false;
+    for(auto v : mesh_.vertices())
+    {
+      if(mesh_.is_isolated(v)) return false;
+      std::size_t border_out = 0;
+      for(auto h : CGAL::halfedges_around_source(v, mesh_)) border_out += mesh_.is_border(h) ? 1 : 0;
+      if(border_out > 1) return false;
+    }
+    for(auto f : faces(mesh_))
+      if(is_degenerate(f)) return false;
+    return true;
+  }
+
+  const std::string& content_;
+  const std::string& format_;
+  const std::string& name_;
+  const std::string at_; // the quoted name that starts the messages
+  const Input_limits& limits_;
+  Input_mesh& result_;
+  Mesh& mesh_; // result_.mesh
+  std::vector<Point_3> points_;      // the file's vertices
+  std::vector<Polygon> polygons_;    // the file's faces
+  std::vector<Point_3> mesh_points_; // one per class of exact duplicates
+  std::vector<Polygon> soup_;        // the faces on mesh_points_, those that collapsed dropped
+  std::vector<std::size_t> polygon_file_face_; // file face of each polygon of soup_
+};
+
+} // namespace internal
+
+
+/// Parses and checks a mesh given as the content of a file; `name` is used in messages,
+/// `format` is "off", "obj" or "ply". Throws Input_error when qiso cannot take it.
+inline Input_mesh parse_input_mesh(const std::string& content, const std::string& format, const std::string& name,
+                                   const Input_limits& limits = Input_limits())
+{
+  Input_mesh result;
+  internal::Input_mesh_parser(content, format, name, limits, result).run();
   return result;
 }
 
