@@ -204,90 +204,448 @@ Layout_mesh make_layout_mesh(const TriangleMesh& tm, HalfedgeUvMap uv, const Nam
   return m;
 }
 
-/// Rewrites the faces at the border as straight-edged panels (`Border_panels::straight`).
-/// `merged`: the vertex merge of the extraction, extended by the collapses.
-template <class Report>
-void straighten_border_panels(const Layout_mesh& mesh, const Consistent_layout& layout, const Grid_overlay& overlay,
-                              const Cell_faces& cells, const std::vector<std::array<double, 3>>& point,
-                              const std::vector<std::array<double, 3>>& position, const Quad_extraction_options& options,
-                              internal::Union_find& merged, std::vector<std::vector<int>>& face_corners,
-                              std::vector<char>& face_trimmed, std::vector<int>& output_face_of_cell, Report& report)
+/// The extraction of `extract_quad_mesh()`, one member per step: the index of the input with
+/// its layout made consistent, cut by the grid, and the faces of the grid cells on it; the
+/// positions of their vertices on the surface; the merge of the vertices that only round-off
+/// separates; the faces after the merge; with `Border_panels::straight`, the border panels
+/// straightened; the output mesh, its vertices and then its faces; where the cones went.
+template <class TriangleMesh, class HalfedgeUvMap, class VertexLogScaleMap, class PolygonMesh,
+          class NamedParametersIn, class NamedParametersOut>
+class Quad_mesh_extraction
 {
-  if(!(options.border_chord_tolerance >= 0) || !(options.min_border_edge >= 0))
-    throw std::invalid_argument("the border chord tolerance and the minimum border edge must be >= 0");
-  const std::size_t nv = mesh.number_of_vertices(), n_overlay = overlay.number_of_vertices();
-  // The length on the surface of one grid unit along every border edge, at its vertices.
-  std::vector<double> scale(n_overlay, 0.0), weight(n_overlay, 0.0);
-  for(std::size_t e = 0; e < mesh.number_of_edges(); ++e)
+public:
+  using vertex_descriptor = typename boost::graph_traits<TriangleMesh>::vertex_descriptor;
+  using Report = Quad_mesh_extraction_report<vertex_descriptor>;
+
+  /// The arguments of `extract_quad_mesh()`, for one run.
+  Quad_mesh_extraction(const TriangleMesh& tm, HalfedgeUvMap uv, VertexLogScaleMap log_scale, PolygonMesh& quads,
+                       const Quad_extraction_options& options, const NamedParametersIn& np_in,
+                       const NamedParametersOut& np_out)
+    : tm_(tm), uv_(uv), log_scale_(log_scale), quads_(quads), options_(options), np_in_(np_in), np_out_(np_out)
+  {}
+
+  /// Appends the quad mesh to `quads`; the time in the report is left to the caller.
+  Report operator()()
   {
-    if(!mesh.is_border_edge(int(e))) continue;
-    const std::array<int, 4> s = mesh.edge_faces(e);
-    const Uv& A = layout.corner_uv[std::size_t(s[0])][std::size_t((s[1] + 2) % 3)];
-    const Uv& B = layout.corner_uv[std::size_t(s[0])][std::size_t(s[1])];
-    const double uv_length = std::hypot(B[0] - A[0], B[1] - A[1]);
-    const auto& p = point[std::size_t(mesh.edge_vertices[e][0])];
-    const auto& q = point[std::size_t(mesh.edge_vertices[e][1])];
-    const double length = std::sqrt(CGAL::square(p[0] - q[0]) + CGAL::square(p[1] - q[1]) + CGAL::square(p[2] - q[2]));
-    if(!(uv_length > 0) || !(length > 0)) continue;
-    const double ratio = length / uv_length;
-    auto add = [&](int id) {
-      const std::size_t r = std::size_t(merged.find(id));
-      scale[r] += ratio;
-      weight[r] += 1;
-    };
-    add(mesh.edge_vertices[e][0]);
-    add(mesh.edge_vertices[e][1]);
-    for(std::size_t c = overlay.crossing_begin[e]; c < overlay.crossing_begin[e + 1]; ++c) add(int(nv + c));
-  }
-  for(std::size_t id = 0; id < n_overlay; ++id)
-    if(weight[id] > 0) scale[id] /= weight[id];
-  // Which end of a collapsed edge stays: an interior grid point, a grid point on the border,
-  // an input vertex (when collapses happen, those off the grid lines left are the corners of
-  // the footprint), a grid line's crossing with a border edge.
-  std::vector<unsigned char> rank(n_overlay, 3);
-  for(std::size_t id = 0; id < n_overlay; ++id)
-  {
-    if(cells.grid_point[id]) rank[id] = cells.on_border[id] ? 1 : 0;
-    else if(id < nv) rank[id] = 2;
+    lay_out();
+    read_input_vertices();
+    place_overlay_vertices();
+    merge_close_vertices();
+    collect_faces();
+    if(options_.border == Border_panels::straight) straighten_border_panels();
+    find_output_border();
+    add_vertices();
+    add_faces();
+    locate_cones();
+    return std::move(report_);
   }
 
-  Panel_border_statistics stats;
-  std::vector<int> collapsed_into(n_overlay, -1);
-  {
-    Panel_faces panels(face_corners, position, scale, rank);
-    panels.straighten(options.border_chord_tolerance, stats);
-    if(options.min_border_edge > 0)
-    {
-      panels.collapse_short_border_edges(options.min_border_edge, stats, collapsed_into);
-      panels.straighten(options.border_chord_tolerance, stats);
-    }
-  }
-  for(std::size_t id = 0; id < n_overlay; ++id)
-    if(collapsed_into[id] >= 0) merged.attach(int(id), collapsed_into[id]);
+private:
+  using Point = std::array<double, 3>;
+  using out_vertex = typename boost::graph_traits<PolygonMesh>::vertex_descriptor;
+  using out_face = typename boost::graph_traits<PolygonMesh>::face_descriptor;
 
-  // Drop the removed faces.
-  std::vector<int> new_index(face_corners.size(), -1);
-  std::size_t kept = 0;
-  for(std::size_t f = 0; f < face_corners.size(); ++f)
+  /// The index of the input with its uv, the layout made exactly consistent, its grid overlay,
+  /// and the faces of the grid cells as cycles of overlay vertices.
+  void lay_out()
   {
-    if(face_corners[f].empty()) continue;
-    new_index[f] = int(kept);
-    if(kept != f)
-    {
-      face_corners[kept] = std::move(face_corners[f]);
-      face_trimmed[kept] = face_trimmed[f];
-    }
-    ++kept;
+    mesh_ = make_layout_mesh(tm_, uv_, np_in_, vertex_handles_);
+    layout_ = make_consistent_layout(mesh_, options_.seam_tolerance, options_.border_snap_tolerance);
+    overlay_ = build_grid_overlay(mesh_, layout_);
+    cells_ = extract_cell_faces(mesh_, layout_, overlay_);
+    report_.seam_edges = layout_.seam_edges;
+    report_.snapped_border_vertices = layout_.snapped_border_vertices;
+    report_.slit_segments = cells_.slit_segments;
+    report_.max_uv_rounding = layout_.max_uv_change;
   }
-  face_corners.resize(kept);
-  face_trimmed.resize(kept);
-  for(int& f : output_face_of_cell)
-    if(f >= 0) f = new_index[std::size_t(f)];
-  report.dropped_border_vertices = stats.dropped_border_vertices;
-  report.collapsed_border_edges = stats.collapsed_edges;
-  report.removed_border_faces = stats.removed_caps + stats.collapsed_faces;
-  report.max_border_chord_deviation = stats.max_chord_deviation;
-}
+
+  /// The points of the input vertices, and their log scale factors for the projective
+  /// lifting (zero for the affine one).
+  void read_input_vertices()
+  {
+    const std::size_t nv = mesh_.number_of_vertices();
+    point_.resize(nv);
+    u_.assign(nv, 0.0);
+    for(std::size_t v = 0; v < nv; ++v)
+    {
+      point_[v] = {{mesh_.points[v].x(), mesh_.points[v].y(), mesh_.points[v].z()}};
+      if(options_.lifting == Lifting::projective) u_[v] = CGAL::to_double(get(log_scale_, vertex_handles_[v]));
+      if(!std::isfinite(u_[v]))
+        throw Quad_extraction_error("the log scale factor of vertex " + std::to_string(v) + " is not finite");
+    }
+  }
+
+  /// The position on the surface of every overlay vertex that the quad mesh keeps.
+  void place_overlay_vertices()
+  {
+    const std::size_t n_overlay = overlay_.number_of_vertices();
+    position_.resize(n_overlay);
+    for(std::size_t id = 0; id < n_overlay; ++id)
+    {
+      if(!cells_.kept[id]) continue;
+      switch(overlay_.kind(int(id)))
+      {
+      case Grid_overlay::Kind::mesh_vertex: position_[id] = point_[id]; break;
+      case Grid_overlay::Kind::edge_crossing: position_[id] = crossing_position(int(id)); break;
+      case Grid_overlay::Kind::face_point: position_[id] = face_point_position(int(id)); break;
+      }
+    }
+  }
+
+  /// A grid line's crossing with an input edge, lifted onto the edge.
+  Point crossing_position(int id) const
+  {
+    const Edge_crossing& c = overlay_.crossing(id);
+    const std::array<int, 4> s = mesh_.edge_faces(std::size_t(overlay_.edge_of_crossing(id)));
+    const std::size_t a = std::size_t(mesh_.corner_vertex[std::size_t(s[0])][std::size_t((s[1] + 2) % 3)]);
+    const std::size_t b = std::size_t(mesh_.corner_vertex[std::size_t(s[0])][std::size_t(s[1])]);
+    const std::array<double, 2> w = projective_surface_barycentric<2>({{1 - c.lambda, c.lambda}}, {{u_[a], u_[b]}});
+    Point p;
+    for(std::size_t i = 0; i < 3; ++i) p[i] = w[0] * point_[a][i] + w[1] * point_[b][i];
+    return p;
+  }
+
+  /// A grid point inside an input triangle, lifted from its barycentric coordinates in the layout.
+  Point face_point_position(int id) const
+  {
+    const std::size_t q = overlay_.face_point_index(id);
+    const std::size_t f = std::size_t(overlay_.face_point_face[q]);
+    const auto& g = overlay_.face_point_grid[q];
+    const std::array<double, 3> beta = layout_barycentric(layout_.corner_uv[f], Uv{{double(g[0]), double(g[1])}});
+    const auto& cv = mesh_.corner_vertex[f];
+    const std::array<double, 3> b = projective_surface_barycentric<3>(
+      beta, {{u_[std::size_t(cv[0])], u_[std::size_t(cv[1])], u_[std::size_t(cv[2])]}});
+    Point p;
+    for(std::size_t i = 0; i < 3; ++i)
+      p[i] = b[0] * point_[std::size_t(cv[0])][i] + b[1] * point_[std::size_t(cv[1])][i] +
+             b[2] * point_[std::size_t(cv[2])][i];
+    return p;
+  }
+
+  /// The corner after corner i of cell face f.
+  int next_corner(std::size_t f, int i) const
+  {
+    return i + 1 == cells_.face_begin[f + 1] ? cells_.face_begin[f] : i + 1;
+  }
+
+  static double distance(const Point& p, const Point& q)
+  {
+    return std::sqrt(CGAL::square(p[0] - q[0]) + CGAL::square(p[1] - q[1]) + CGAL::square(p[2] - q[2]));
+  }
+  double length(int a, int b) const { return distance(position_[std::size_t(a)], position_[std::size_t(b)]); }
+
+  /// Merges the ends of the cell edges shorter than `merge_tolerance` times the mean cell
+  /// edge: vertices that only round-off separates. The representative of a group is a grid
+  /// point before an input vertex before a crossing.
+  void merge_close_vertices()
+  {
+    const std::size_t n_cell_faces = cells_.number_of_faces(), nv = mesh_.number_of_vertices();
+    double total_length = 0;
+    for(std::size_t f = 0; f < n_cell_faces; ++f)
+      for(int i = cells_.face_begin[f]; i < cells_.face_begin[f + 1]; ++i)
+        total_length += length(cells_.corners[std::size_t(i)], cells_.corners[std::size_t(next_corner(f, i))]);
+    const double threshold =
+      options_.merge_tolerance * total_length / double(std::max<std::size_t>(1, cells_.corners.size()));
+    auto rank = [&](int id) { return cells_.grid_point[std::size_t(id)] ? 0 : (std::size_t(id) < nv ? 1 : 2); };
+    merged_.reset(overlay_.number_of_vertices());
+    for(std::size_t f = 0; f < n_cell_faces; ++f)
+      for(int i = cells_.face_begin[f]; i < cells_.face_begin[f + 1]; ++i)
+      {
+        const int a = cells_.corners[std::size_t(i)], b = cells_.corners[std::size_t(next_corner(f, i))];
+        if(length(a, b) > threshold) continue;
+        int ra = merged_.find(a), rb = merged_.find(b);
+        if(ra == rb) continue;
+        if(std::make_pair(rank(rb), rb) < std::make_pair(rank(ra), ra)) std::swap(ra, rb);
+        merged_.attach(rb, ra);
+        ++report_.merged_vertices;
+      }
+  }
+
+  /// An input face under cell face f, for the messages (-1 when none is found).
+  int input_face_of(std::size_t f) const
+  {
+    const auto it = std::find(cells_.face_of_piece.begin(), cells_.face_of_piece.end(), int(f));
+    return it == cells_.face_of_piece.end() ? -1 : overlay_.piece_face[std::size_t(it - cells_.face_of_piece.begin())];
+  }
+
+  /// The faces of the cells with their corners after the merge. A face that the merge
+  /// shrinks below three corners is dropped; a cell face with fewer to begin with (a +pi cone
+  /// at a cell centre), or through one vertex twice (a pinched cell), is refused.
+  void collect_faces()
+  {
+    const std::size_t n_cell_faces = cells_.number_of_faces();
+    output_face_of_cell_.assign(n_cell_faces, -1);
+    std::vector<int> corners;
+    for(std::size_t f = 0; f < n_cell_faces; ++f)
+    {
+      corners.clear();
+      for(int i = cells_.face_begin[f]; i < cells_.face_begin[f + 1]; ++i)
+      {
+        const int r = merged_.find(cells_.corners[std::size_t(i)]);
+        if(corners.empty() || corners.back() != r) corners.push_back(r);
+      }
+      while(corners.size() > 1 && corners.front() == corners.back()) corners.pop_back();
+      if(corners.size() < 3)
+      {
+        if(cells_.face_begin[f + 1] - cells_.face_begin[f] >= 3)
+        {
+          ++report_.collapsed_faces; // a sliver between vertices that the merge joined
+          continue;
+        }
+        throw Quad_extraction_error(
+          "a grid cell becomes a face with " + std::to_string(corners.size()) + " sides (near input face " +
+          std::to_string(input_face_of(f)) +
+          "): a +pi cone at a cell centre; the seamless layout must put +pi cones at grid edge midpoints or grid "
+          "points");
+      }
+      std::vector<int> sorted = corners;
+      std::sort(sorted.begin(), sorted.end());
+      if(std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
+        throw Quad_extraction_error("the face of a grid cell near input face " + std::to_string(input_face_of(f)) +
+                                    " passes twice through one vertex: the cell meets the surface in a pinched region");
+      output_face_of_cell_[f] = int(face_corners_.size());
+      face_corners_.push_back(corners);
+      face_trimmed_.push_back(cells_.trimmed[f]);
+    }
+  }
+
+  /// Rewrites the faces at the border as straight-edged panels (`Border_panels::straight`);
+  /// the collapses of short border edges extend the merge.
+  void straighten_border_panels()
+  {
+    if(!(options_.border_chord_tolerance >= 0) || !(options_.min_border_edge >= 0))
+      throw std::invalid_argument("the border chord tolerance and the minimum border edge must be >= 0");
+    const std::size_t n_overlay = overlay_.number_of_vertices();
+    std::vector<double> scale = border_grid_scale();
+    const std::vector<unsigned char> rank = collapse_rank();
+    Panel_border_statistics stats;
+    std::vector<int> collapsed_into(n_overlay, -1);
+    {
+      Panel_faces panels(face_corners_, position_, scale, rank);
+      panels.straighten(options_.border_chord_tolerance, stats);
+      if(options_.min_border_edge > 0)
+      {
+        panels.collapse_short_border_edges(options_.min_border_edge, stats, collapsed_into);
+        panels.straighten(options_.border_chord_tolerance, stats);
+      }
+    }
+    for(std::size_t id = 0; id < n_overlay; ++id)
+      if(collapsed_into[id] >= 0) merged_.attach(int(id), collapsed_into[id]);
+    drop_removed_faces();
+    report_.dropped_border_vertices = stats.dropped_border_vertices;
+    report_.collapsed_border_edges = stats.collapsed_edges;
+    report_.removed_border_faces = stats.removed_caps + stats.collapsed_faces;
+    report_.max_border_chord_deviation = stats.max_chord_deviation;
+  }
+
+  /// The length on the surface of one grid unit along the border edges, at their vertices
+  /// (the representatives of the merge): the mean over the border edges through each.
+  std::vector<double> border_grid_scale()
+  {
+    const std::size_t nv = mesh_.number_of_vertices(), n_overlay = overlay_.number_of_vertices();
+    std::vector<double> scale(n_overlay, 0.0), weight(n_overlay, 0.0);
+    for(std::size_t e = 0; e < mesh_.number_of_edges(); ++e)
+    {
+      if(!mesh_.is_border_edge(int(e))) continue;
+      const std::array<int, 4> s = mesh_.edge_faces(e);
+      const Uv& A = layout_.corner_uv[std::size_t(s[0])][std::size_t((s[1] + 2) % 3)];
+      const Uv& B = layout_.corner_uv[std::size_t(s[0])][std::size_t(s[1])];
+      const double uv_length = std::hypot(B[0] - A[0], B[1] - A[1]);
+      const double length =
+        distance(point_[std::size_t(mesh_.edge_vertices[e][0])], point_[std::size_t(mesh_.edge_vertices[e][1])]);
+      if(!(uv_length > 0) || !(length > 0)) continue;
+      const double ratio = length / uv_length;
+      auto add = [&](int id) {
+        const std::size_t r = std::size_t(merged_.find(id));
+        scale[r] += ratio;
+        weight[r] += 1;
+      };
+      add(mesh_.edge_vertices[e][0]);
+      add(mesh_.edge_vertices[e][1]);
+      for(std::size_t c = overlay_.crossing_begin[e]; c < overlay_.crossing_begin[e + 1]; ++c) add(int(nv + c));
+    }
+    for(std::size_t id = 0; id < n_overlay; ++id)
+      if(weight[id] > 0) scale[id] /= weight[id];
+    return scale;
+  }
+
+  /// Which end of a collapsed edge stays (the lower rank): an interior grid point, a grid
+  /// point on the border, an input vertex (when collapses happen, those off the grid lines
+  /// left are the corners of the footprint), a grid line's crossing with a border edge.
+  std::vector<unsigned char> collapse_rank() const
+  {
+    const std::size_t nv = mesh_.number_of_vertices(), n_overlay = overlay_.number_of_vertices();
+    std::vector<unsigned char> rank(n_overlay, 3);
+    for(std::size_t id = 0; id < n_overlay; ++id)
+    {
+      if(cells_.grid_point[id]) rank[id] = cells_.on_border[id] ? 1 : 0;
+      else if(id < nv) rank[id] = 2;
+    }
+    return rank;
+  }
+
+  /// Drops the faces that the panels removed (left empty), and renumbers the cells' faces.
+  void drop_removed_faces()
+  {
+    std::vector<int> new_index(face_corners_.size(), -1);
+    std::size_t kept = 0;
+    for(std::size_t f = 0; f < face_corners_.size(); ++f)
+    {
+      if(face_corners_[f].empty()) continue;
+      new_index[f] = int(kept);
+      if(kept != f)
+      {
+        face_corners_[kept] = std::move(face_corners_[f]);
+        face_trimmed_[kept] = face_trimmed_[f];
+      }
+      ++kept;
+    }
+    face_corners_.resize(kept);
+    face_trimmed_.resize(kept);
+    for(int& f : output_face_of_cell_)
+      if(f >= 0) f = new_index[std::size_t(f)];
+  }
+
+  /// The border vertices of the output: the ends of the edges with one face.
+  void find_output_border()
+  {
+    std::unordered_map<std::uint64_t, int> edge_faces;
+    for(const auto& fc : face_corners_)
+      for(std::size_t i = 0; i < fc.size(); ++i)
+      {
+        const std::uint64_t a = std::uint64_t(fc[i]), b = std::uint64_t(fc[(i + 1) % fc.size()]);
+        ++edge_faces[std::min(a, b) << 32 | std::max(a, b)];
+      }
+    final_on_border_.assign(overlay_.number_of_vertices(), 0);
+    for(const auto& kv : edge_faces)
+      if(kv.second == 1)
+      {
+        final_on_border_[std::size_t(kv.first >> 32)] = 1;
+        final_on_border_[std::size_t(kv.first & 0xffffffffu)] = 1;
+      }
+  }
+
+  /// A vertex of the output for every overlay vertex of a face, counted by where it lies.
+  void add_vertices()
+  {
+    using parameters::choose_parameter;
+    using parameters::get_parameter;
+    auto vpm_out =
+      choose_parameter(get_parameter(np_out_, internal_np::vertex_point), get_property_map(vertex_point, quads_));
+    using Out_point = typename boost::property_traits<decltype(vpm_out)>::value_type;
+    const std::size_t nv = mesh_.number_of_vertices(), n_overlay = overlay_.number_of_vertices();
+    out_vertex_of_.assign(n_overlay, boost::graph_traits<PolygonMesh>::null_vertex());
+    incident_faces_.assign(n_overlay, 0);
+    for(const auto& fc : face_corners_)
+      for(int id : fc) ++incident_faces_[std::size_t(id)];
+    for(std::size_t id = 0; id < n_overlay; ++id)
+    {
+      if(incident_faces_[id] == 0) continue;
+      out_vertex_of_[id] = add_vertex(quads_);
+      put(vpm_out, out_vertex_of_[id], Out_point(position_[id][0], position_[id][1], position_[id][2]));
+      ++report_.vertices;
+      if(final_on_border_[id])
+      {
+        bool on_grid_line = cells_.grid_point[id];
+        if(id < nv)
+          on_grid_line = on_grid_line || is_integer(layout_.vertex_uv[id][0]) || is_integer(layout_.vertex_uv[id][1]);
+        else if(overlay_.kind(int(id)) == Grid_overlay::Kind::edge_crossing) on_grid_line = true;
+        if(on_grid_line) ++report_.boundary_crossings;
+        else ++report_.boundary_input_vertices;
+      }
+      else if(cells_.grid_point[id]) ++report_.grid_vertices;
+    }
+  }
+
+  /// The faces of the output, counted by their sides and by where they lie, and its edges.
+  void add_faces()
+  {
+    std::unordered_set<std::uint64_t> edge_set;
+    std::vector<out_vertex> face_vertices;
+    for(std::size_t f = 0; f < face_corners_.size(); ++f)
+    {
+      const auto& fc = face_corners_[f];
+      face_vertices.clear();
+      for(std::size_t i = 0; i < fc.size(); ++i)
+      {
+        face_vertices.push_back(out_vertex_of_[std::size_t(fc[i])]);
+        const std::uint64_t a = std::uint64_t(fc[i]), b = std::uint64_t(fc[(i + 1) % fc.size()]);
+        edge_set.insert(std::min(a, b) << 32 | std::max(a, b));
+      }
+      const out_face added = CGAL::Euler::add_face(face_vertices, quads_);
+      if(added == boost::graph_traits<PolygonMesh>::null_face())
+        throw Quad_extraction_error("internal error: face " + std::to_string(f) +
+                                    " of the quad mesh cannot be added without making it non-manifold");
+      ++report_.faces;
+      ++report_.faces_by_sides[fc.size()];
+      if(face_trimmed_[f]) ++report_.trimmed_faces;
+      else
+      {
+        ++report_.interior_faces;
+        // A whole cell may still touch the border at a vertex on one of its sides.
+        if(fc.size() != 4 &&
+           std::none_of(fc.begin(), fc.end(), [&](int id) { return final_on_border_[std::size_t(id)] != 0; }))
+          ++report_.interior_non_quads;
+      }
+    }
+    report_.edges = edge_set.size();
+  }
+
+  /// Where every cone of the layout went: a vertex of the output with its valence, or the
+  /// face that contains it with its number of sides.
+  void locate_cones()
+  {
+    for(const Cone_vertex& c : layout_.cones)
+    {
+      Quad_mesh_cone<vertex_descriptor> cone;
+      cone.vertex = vertex_handles_[std::size_t(c.vertex)];
+      cone.curvature_over_pi = 0.5 * std::round((2 * pi - c.angle_sum) / (0.5 * pi));
+      const int r = merged_.find(c.vertex);
+      if(incident_faces_[std::size_t(r)] > 0)
+      {
+        cone.is_quad_mesh_vertex = true;
+        cone.valence_or_sides = std::size_t(incident_faces_[std::size_t(r)]);
+        cone.at_border = final_on_border_[std::size_t(r)] != 0;
+      }
+      else if(overlay_.vertex_piece[std::size_t(c.vertex)] >= 0)
+      {
+        const int cf = cells_.face_of_piece[std::size_t(overlay_.vertex_piece[std::size_t(c.vertex)])];
+        const int of = cf >= 0 ? output_face_of_cell_[std::size_t(cf)] : -1;
+        if(of >= 0)
+        {
+          cone.valence_or_sides = face_corners_[std::size_t(of)].size();
+          cone.at_border = face_trimmed_[std::size_t(of)] != 0;
+        }
+      }
+      report_.cones.push_back(cone);
+    }
+  }
+
+  const TriangleMesh& tm_;
+  HalfedgeUvMap uv_;
+  VertexLogScaleMap log_scale_;
+  PolygonMesh& quads_;
+  const Quad_extraction_options& options_;
+  const NamedParametersIn& np_in_;
+  const NamedParametersOut& np_out_;
+  Report report_;
+
+  std::vector<vertex_descriptor> vertex_handles_; // per vertex of the index
+  Layout_mesh mesh_;
+  Consistent_layout layout_;
+  Grid_overlay overlay_;
+  Cell_faces cells_;
+  std::vector<Point> point_;    // per input vertex
+  std::vector<double> u_;       // per input vertex: the log scale factor of the lifting
+  std::vector<Point> position_; // per overlay vertex
+  Union_find merged_;           // of the overlay vertices
+  std::vector<std::vector<int>> face_corners_; // per output face: representatives of the merge
+  std::vector<char> face_trimmed_;             // per output face
+  std::vector<int> output_face_of_cell_;       // per cell face: the output face, or -1
+  std::vector<char> final_on_border_;          // per overlay vertex: on the border of the output
+  std::vector<out_vertex> out_vertex_of_;      // per overlay vertex
+  std::vector<int> incident_faces_;            // per overlay vertex: the output faces through it
+};
 
 } // namespace quad_extraction
 } // namespace internal
@@ -347,241 +705,11 @@ extract_quad_mesh(const TriangleMesh& tm, HalfedgeUvMap uv, VertexLogScaleMap lo
                   const NamedParametersIn& np_in = parameters::default_values(),
                   const NamedParametersOut& np_out = parameters::default_values())
 {
-  using namespace internal::quad_extraction;
-  using parameters::choose_parameter;
-  using parameters::get_parameter;
-  using vertex_descriptor = typename boost::graph_traits<TriangleMesh>::vertex_descriptor;
-  using out_vertex = typename boost::graph_traits<PolygonMesh>::vertex_descriptor;
-  using out_face = typename boost::graph_traits<PolygonMesh>::face_descriptor;
-
   const internal::Stopwatch watch;
-  auto vpm_out = choose_parameter(get_parameter(np_out, internal_np::vertex_point), get_property_map(vertex_point, quads));
-  using Out_point = typename boost::property_traits<decltype(vpm_out)>::value_type;
-
-  Quad_mesh_extraction_report<vertex_descriptor> report;
-  std::vector<vertex_descriptor> vertex_handles;
-  const Layout_mesh mesh = make_layout_mesh(tm, uv, np_in, vertex_handles);
-  const Consistent_layout layout = make_consistent_layout(mesh, options.seam_tolerance, options.border_snap_tolerance);
-  const Grid_overlay overlay = build_grid_overlay(mesh, layout);
-  const Cell_faces cells = extract_cell_faces(mesh, layout, overlay);
-  report.seam_edges = layout.seam_edges;
-  report.snapped_border_vertices = layout.snapped_border_vertices;
-  report.slit_segments = cells.slit_segments;
-  report.max_uv_rounding = layout.max_uv_change;
-
-  // Positions of the vertices of the quad mesh.
-  const std::size_t nv = mesh.number_of_vertices(), n_overlay = overlay.number_of_vertices();
-  std::vector<std::array<double, 3>> point(nv);
-  std::vector<double> u(nv, 0.0);
-  for(std::size_t v = 0; v < nv; ++v)
-  {
-    point[v] = {{mesh.points[v].x(), mesh.points[v].y(), mesh.points[v].z()}};
-    if(options.lifting == Lifting::projective) u[v] = CGAL::to_double(get(log_scale, vertex_handles[v]));
-    if(!std::isfinite(u[v]))
-      throw Quad_extraction_error("the log scale factor of vertex " + std::to_string(v) + " is not finite");
-  }
-  std::vector<std::array<double, 3>> position(n_overlay);
-  for(std::size_t id = 0; id < n_overlay; ++id)
-  {
-    if(!cells.kept[id]) continue;
-    switch(overlay.kind(int(id)))
-    {
-    case Grid_overlay::Kind::mesh_vertex: position[id] = point[id]; break;
-    case Grid_overlay::Kind::edge_crossing:
-    {
-      const Edge_crossing& c = overlay.crossing(int(id));
-      const std::array<int, 4> s = mesh.edge_faces(std::size_t(overlay.edge_of_crossing(int(id))));
-      const int a = mesh.corner_vertex[std::size_t(s[0])][std::size_t((s[1] + 2) % 3)];
-      const int b = mesh.corner_vertex[std::size_t(s[0])][std::size_t(s[1])];
-      const std::array<double, 2> w =
-        projective_surface_barycentric<2>({{1 - c.lambda, c.lambda}}, {{u[std::size_t(a)], u[std::size_t(b)]}});
-      for(int i = 0; i < 3; ++i) position[id][std::size_t(i)] = w[0] * point[std::size_t(a)][std::size_t(i)] + w[1] * point[std::size_t(b)][std::size_t(i)];
-      break;
-    }
-    case Grid_overlay::Kind::face_point:
-    {
-      const std::size_t q = overlay.face_point_index(int(id));
-      const std::size_t f = std::size_t(overlay.face_point_face[q]);
-      const auto& g = overlay.face_point_grid[q];
-      const std::array<double, 3> beta = layout_barycentric(layout.corner_uv[f], Uv{{double(g[0]), double(g[1])}});
-      const auto& cv = mesh.corner_vertex[f];
-      const std::array<double, 3> b = projective_surface_barycentric<3>(
-        beta, {{u[std::size_t(cv[0])], u[std::size_t(cv[1])], u[std::size_t(cv[2])]}});
-      for(int i = 0; i < 3; ++i)
-        position[id][std::size_t(i)] = b[0] * point[std::size_t(cv[0])][std::size_t(i)] +
-                                       b[1] * point[std::size_t(cv[1])][std::size_t(i)] +
-                                       b[2] * point[std::size_t(cv[2])][std::size_t(i)];
-      break;
-    }
-    }
-  }
-
-  // Merge the vertices that only round-off separates.
-  auto length = [&](int a, int b) {
-    const auto &p = position[std::size_t(a)], &q = position[std::size_t(b)];
-    return std::sqrt(CGAL::square(p[0] - q[0]) + CGAL::square(p[1] - q[1]) + CGAL::square(p[2] - q[2]));
-  };
-  const std::size_t n_cell_faces = cells.number_of_faces();
-  double total_length = 0;
-  for(std::size_t f = 0; f < n_cell_faces; ++f)
-    for(int i = cells.face_begin[f]; i < cells.face_begin[f + 1]; ++i)
-    {
-      const int j = i + 1 == cells.face_begin[f + 1] ? cells.face_begin[f] : i + 1;
-      total_length += length(cells.corners[std::size_t(i)], cells.corners[std::size_t(j)]);
-    }
-  const double threshold =
-    options.merge_tolerance * total_length / double(std::max<std::size_t>(1, cells.corners.size()));
-  // The representative of a merged group: a grid point before an input vertex before a crossing.
-  auto rank = [&](int id) { return cells.grid_point[std::size_t(id)] ? 0 : (std::size_t(id) < nv ? 1 : 2); };
-  internal::Union_find merged(n_overlay);
-  for(std::size_t f = 0; f < n_cell_faces; ++f)
-    for(int i = cells.face_begin[f]; i < cells.face_begin[f + 1]; ++i)
-    {
-      const int j = i + 1 == cells.face_begin[f + 1] ? cells.face_begin[f] : i + 1;
-      const int a = cells.corners[std::size_t(i)], b = cells.corners[std::size_t(j)];
-      if(length(a, b) > threshold) continue;
-      int ra = merged.find(a), rb = merged.find(b);
-      if(ra == rb) continue;
-      if(std::make_pair(rank(rb), rb) < std::make_pair(rank(ra), ra)) std::swap(ra, rb);
-      merged.attach(rb, ra);
-      ++report.merged_vertices;
-    }
-
-  // The faces, after the merge.
-  auto input_face_of = [&](std::size_t f) {
-    const auto it = std::find(cells.face_of_piece.begin(), cells.face_of_piece.end(), int(f));
-    return it == cells.face_of_piece.end() ? -1 : overlay.piece_face[std::size_t(it - cells.face_of_piece.begin())];
-  };
-  std::vector<std::vector<int>> face_corners;
-  std::vector<int> output_face_of_cell(n_cell_faces, -1);
-  std::vector<char> face_trimmed;
-  std::vector<int> corners;
-  for(std::size_t f = 0; f < n_cell_faces; ++f)
-  {
-    corners.clear();
-    for(int i = cells.face_begin[f]; i < cells.face_begin[f + 1]; ++i)
-    {
-      const int r = merged.find(cells.corners[std::size_t(i)]);
-      if(corners.empty() || corners.back() != r) corners.push_back(r);
-    }
-    while(corners.size() > 1 && corners.front() == corners.back()) corners.pop_back();
-    if(corners.size() < 3)
-    {
-      if(cells.face_begin[f + 1] - cells.face_begin[f] >= 3)
-      {
-        ++report.collapsed_faces; // a sliver between vertices that the merge joined
-        continue;
-      }
-      throw Quad_extraction_error(
-        "a grid cell becomes a face with " + std::to_string(corners.size()) + " sides (near input face " +
-        std::to_string(input_face_of(f)) +
-        "): a +pi cone at a cell centre; the seamless layout must put +pi cones at grid edge midpoints or grid points");
-    }
-    std::vector<int> sorted = corners;
-    std::sort(sorted.begin(), sorted.end());
-    if(std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
-      throw Quad_extraction_error("the face of a grid cell near input face " +
-                                  std::to_string(input_face_of(f)) +
-                                  " passes twice through one vertex: the cell meets the surface in a pinched region");
-    output_face_of_cell[f] = int(face_corners.size());
-    face_corners.push_back(corners);
-    face_trimmed.push_back(cells.trimmed[f]);
-  }
-
-  if(options.border == Border_panels::straight)
-    straighten_border_panels(mesh, layout, overlay, cells, point, position, options, merged,
-                             face_corners, face_trimmed, output_face_of_cell, report);
-
-  // Border vertices of the output: ends of edges with one face.
-  std::unordered_map<std::uint64_t, int> edge_faces;
-  for(const auto& fc : face_corners)
-    for(std::size_t i = 0; i < fc.size(); ++i)
-    {
-      const std::uint64_t a = std::uint64_t(fc[i]), b = std::uint64_t(fc[(i + 1) % fc.size()]);
-      ++edge_faces[std::min(a, b) << 32 | std::max(a, b)];
-    }
-  std::vector<char> final_on_border(n_overlay, 0);
-  for(const auto& kv : edge_faces)
-    if(kv.second == 1)
-    {
-      final_on_border[std::size_t(kv.first >> 32)] = 1;
-      final_on_border[std::size_t(kv.first & 0xffffffffu)] = 1;
-    }
-  // The output mesh.
-  std::vector<out_vertex> out_vertex_of(n_overlay, boost::graph_traits<PolygonMesh>::null_vertex());
-  std::vector<int> incident_faces(n_overlay, 0);
-  for(const auto& fc : face_corners)
-    for(int id : fc) ++incident_faces[std::size_t(id)];
-  for(std::size_t id = 0; id < n_overlay; ++id)
-  {
-    if(incident_faces[id] == 0) continue;
-    out_vertex_of[id] = add_vertex(quads);
-    put(vpm_out, out_vertex_of[id], Out_point(position[id][0], position[id][1], position[id][2]));
-    ++report.vertices;
-    if(final_on_border[id])
-    {
-      bool on_grid_line = cells.grid_point[id];
-      if(id < nv) on_grid_line = on_grid_line || is_integer(layout.vertex_uv[id][0]) || is_integer(layout.vertex_uv[id][1]);
-      else if(overlay.kind(int(id)) == Grid_overlay::Kind::edge_crossing) on_grid_line = true;
-      if(on_grid_line) ++report.boundary_crossings;
-      else ++report.boundary_input_vertices;
-    }
-    else if(cells.grid_point[id]) ++report.grid_vertices;
-  }
-  std::unordered_set<std::uint64_t> edge_set;
-  std::vector<out_vertex> face_vertices;
-  for(std::size_t f = 0; f < face_corners.size(); ++f)
-  {
-    const auto& fc = face_corners[f];
-    face_vertices.clear();
-    for(std::size_t i = 0; i < fc.size(); ++i)
-    {
-      face_vertices.push_back(out_vertex_of[std::size_t(fc[i])]);
-      const std::uint64_t a = std::uint64_t(fc[i]), b = std::uint64_t(fc[(i + 1) % fc.size()]);
-      edge_set.insert(std::min(a, b) << 32 | std::max(a, b));
-    }
-    const out_face added = CGAL::Euler::add_face(face_vertices, quads);
-    if(added == boost::graph_traits<PolygonMesh>::null_face())
-      throw Quad_extraction_error("internal error: face " + std::to_string(f) +
-                                  " of the quad mesh cannot be added without making it non-manifold");
-    ++report.faces;
-    ++report.faces_by_sides[fc.size()];
-    if(face_trimmed[f]) ++report.trimmed_faces;
-    else
-    {
-      ++report.interior_faces;
-      // A whole cell may still touch the border at a vertex on one of its sides.
-      if(fc.size() != 4 && std::none_of(fc.begin(), fc.end(), [&](int id) { return final_on_border[std::size_t(id)] != 0; }))
-        ++report.interior_non_quads;
-    }
-  }
-  report.edges = edge_set.size();
-
-  // Where the cones went.
-  for(const Cone_vertex& c : layout.cones)
-  {
-    Quad_mesh_cone<vertex_descriptor> cone;
-    cone.vertex = vertex_handles[std::size_t(c.vertex)];
-    cone.curvature_over_pi = 0.5 * std::round((2 * internal::pi - c.angle_sum) / (0.5 * internal::pi));
-    const int r = merged.find(c.vertex);
-    if(incident_faces[std::size_t(r)] > 0)
-    {
-      cone.is_quad_mesh_vertex = true;
-      cone.valence_or_sides = std::size_t(incident_faces[std::size_t(r)]);
-      cone.at_border = final_on_border[std::size_t(r)] != 0;
-    }
-    else if(overlay.vertex_piece[std::size_t(c.vertex)] >= 0)
-    {
-      const int cf = cells.face_of_piece[std::size_t(overlay.vertex_piece[std::size_t(c.vertex)])];
-      const int of = cf >= 0 ? output_face_of_cell[std::size_t(cf)] : -1;
-      if(of >= 0)
-      {
-        cone.valence_or_sides = face_corners[std::size_t(of)].size();
-        cone.at_border = face_trimmed[std::size_t(of)] != 0;
-      }
-    }
-    report.cones.push_back(cone);
-  }
+  internal::quad_extraction::Quad_mesh_extraction<TriangleMesh, HalfedgeUvMap, VertexLogScaleMap, PolygonMesh,
+                                                  NamedParametersIn, NamedParametersOut>
+    extraction(tm, uv, log_scale, quads, options, np_in, np_out);
+  Quad_mesh_extraction_report<typename boost::graph_traits<TriangleMesh>::vertex_descriptor> report = extraction();
   report.seconds = watch.seconds();
   return report;
 }

@@ -30,6 +30,7 @@
 #include <cstdint>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace CGAL {
@@ -180,6 +181,311 @@ struct Consistent_layout
   double max_uv_change = 0;                  // largest move of a corner by the rounding
 };
 
+/// The layout made exactly consistent (`make_consistent_layout()`), one member per step: the
+/// extent of the layout and the dyadic quantum of the rounding; the chart transitions across
+/// the edges; the fans of corners around the vertices; the reference position of every
+/// vertex, with the cones; the border vertices put onto the grid lines they nearly touch; the
+/// check for folds; the angle sums of the cones.
+class Consistent_layout_builder
+{
+public:
+  /// `tolerance` and `border_snap` as in `make_consistent_layout()`.
+  Consistent_layout_builder(const Layout_mesh& mesh, double tolerance, double border_snap)
+    : mesh_(mesh), tolerance_(tolerance), border_snap_(border_snap)
+  {}
+
+  /// Runs the steps once; throws `Quad_extraction_error` where the layout is not seamless or folds.
+  Consistent_layout operator()()
+  {
+    measure_extent();
+    find_transitions();
+    find_fan_starts();
+    place_vertices();
+    if(border_snap_ > 0) snap_border_vertices();
+    check_orientation();
+    sum_cone_angles();
+    return std::move(out_);
+  }
+
+private:
+  /// The outcome of a walk around a vertex.
+  struct Fan_walk
+  {
+    Grid_transform turn; // the chart after the last corner: the holonomy when the fan is closed
+    bool closed = false;
+    bool seam = false;   // a transition other than the identity is crossed
+  };
+
+  static double distance(const Uv& a, const Uv& b) { return std::max(std::abs(a[0] - b[0]), std::abs(a[1] - b[1])); }
+
+  /// `p` on the dyadic grid of the quantum, where the transitions are exact.
+  Uv snap(const Uv& p) const
+  {
+    return Uv{{std::round(p[0] / quantum_) * quantum_, std::round(p[1] / quantum_) * quantum_}};
+  }
+
+  /// The largest |uv| (at least 1): the tolerance is relative to it, and the quantum is
+  /// 2^-49 of it, rounded up to a power of two. More than 2^40 grid lines are refused.
+  void measure_extent()
+  {
+    extent_ = 1;
+    for(const auto& face : mesh_.corner_uv)
+      for(const Uv& p : face)
+      {
+        if(!std::isfinite(p[0]) || !std::isfinite(p[1]))
+          throw Quad_extraction_error("the layout has a non-finite uv coordinate");
+        extent_ = std::max({extent_, std::abs(p[0]), std::abs(p[1])});
+      }
+    const int exponent = std::ilogb(extent_) + 2; // 2^exponent > 2 * extent
+    if(exponent > 40)
+      throw Quad_extraction_error("the layout's uv coordinates reach " + std::to_string(extent_) +
+                                  " grid units; the grid would have more than 2^40 lines");
+    quantum_ = std::ldexp(1.0, exponent - 49);
+    scale_tolerance_ = tolerance_ * std::max(1.0, extent_);
+  }
+
+  /// The transition of every interior edge (the identity on the border), and the number of seams.
+  void find_transitions()
+  {
+    out_.edge_transition.resize(mesh_.number_of_edges());
+    for(std::size_t e = 0; e < mesh_.number_of_edges(); ++e)
+    {
+      const std::array<int, 4> s = mesh_.edge_faces(e);
+      if(s[2] < 0) continue;
+      const Grid_transform T = transition(e, s);
+      out_.edge_transition[e] = T;
+      if(!T.is_identity()) ++out_.seam_edges;
+    }
+  }
+
+  /// The transition across interior edge e with sides `s` (as `edge_faces()`), from the uv of
+  /// its two ends on both sides: the nearest grid symmetry, which must match up to the tolerance.
+  Grid_transform transition(std::size_t e, const std::array<int, 4>& s) const
+  {
+    const auto& cf = mesh_.corner_uv[std::size_t(s[0])];
+    const auto& cg = mesh_.corner_uv[std::size_t(s[2])];
+    // Side s[1] of f runs from corner s[1]+2 (a) to corner s[1] (b); side s[3] of g the other way.
+    const Uv af = cf[std::size_t((s[1] + 2) % 3)], bf = cf[std::size_t(s[1])];
+    const Uv bg = cg[std::size_t((s[3] + 2) % 3)], ag = cg[std::size_t(s[3])];
+    Grid_transform T;
+    if(af == ag && bf == bg) return T;
+    const double df[2] = {bf[0] - af[0], bf[1] - af[1]}, dg[2] = {bg[0] - ag[0], bg[1] - ag[1]};
+    const double turn = std::atan2(df[0] * dg[1] - df[1] * dg[0], df[0] * dg[0] + df[1] * dg[1]);
+    T.quarter_turns = int(std::lround(turn / (0.5 * pi))) & 3;
+    const Uv r = Grid_transform::rotate(af, T.quarter_turns);
+    T.t = {{std::round(ag[0] - r[0]), std::round(ag[1] - r[1])}};
+    const double residual = std::max(distance(T.apply(af), ag), distance(T.apply(bf), bg));
+    if(!(residual <= scale_tolerance_))
+    {
+      const Uv tr{{ag[0] - r[0], ag[1] - r[1]}};
+      throw Quad_extraction_error(
+        "the layout is not seamless across " + mesh_.edge_name(e) +
+        ": its two sides differ by more than a rotation by a multiple of pi/2 and an integer translation "
+        "(nearest: " + std::to_string(90 * T.quarter_turns) + " degrees and translation " + format_uv(tr) +
+        ", residual " + std::to_string(residual) + " grid units)");
+    }
+    return T;
+  }
+
+  /// The first corner of every vertex's fan: any corner of an interior vertex, and for a
+  /// border vertex the corner whose side k is a border edge, so that a walk covers the fan.
+  void find_fan_starts()
+  {
+    fan_start_.assign(mesh_.number_of_vertices(), {{-1, -1}});
+    for(std::size_t f = 0; f < mesh_.number_of_faces(); ++f)
+      for(int k = 0; k < 3; ++k)
+      {
+        auto& c = fan_start_[std::size_t(mesh_.corner_vertex[f][std::size_t(k)])];
+        if(c[0] < 0 || (mesh_.is_border_edge(mesh_.side_edge[f][std::size_t(k)]) &&
+                        !mesh_.is_border_edge(mesh_.side_edge[std::size_t(c[0])][std::size_t(c[1])])))
+          c = {{int(f), k}};
+      }
+  }
+
+  /// The corners around vertex v in rotation order, from corner k of f across side k+1 to the
+  /// corner of v in the next face, into `fan_`, with the chart of each relative to the first
+  /// into `wedge_`. With `mark` the corners are recorded as reached, and one reached twice
+  /// means that the mesh is not manifold at v.
+  Fan_walk walk_fan(std::size_t v, bool mark)
+  {
+    Fan_walk walk;
+    const std::array<int, 2> start = fan_start_[v];
+    fan_.clear();
+    wedge_.clear();
+    std::array<int, 2> c = start;
+    for(;;)
+    {
+      if(mark)
+      {
+        char& reached = reached_[3 * std::size_t(c[0]) + std::size_t(c[1])];
+        if(reached) throw Quad_extraction_error("the mesh is not manifold at vertex " + std::to_string(v));
+        reached = 1;
+      }
+      fan_.push_back(c);
+      wedge_.push_back(walk.turn);
+      const int side = (c[1] + 1) % 3;
+      const auto next = mesh_.across(c[0], side);
+      if(next[0] < 0) break;
+      const std::size_t e = std::size_t(mesh_.side_edge[std::size_t(c[0])][std::size_t(side)]);
+      const Grid_transform& T = out_.edge_transition[e];
+      if(!T.is_identity())
+      {
+        walk.seam = true;
+        walk.turn = compose(mesh_.is_canonical_side(c[0], side) ? T : T.inverse(), walk.turn);
+      }
+      if(next == start)
+      {
+        walk.closed = true;
+        break;
+      }
+      c = next;
+    }
+    return walk;
+  }
+
+  /// Every vertex gets one reference position, and its corners follow from it; every corner
+  /// must be reached from the first corner of its vertex's fan.
+  void place_vertices()
+  {
+    const std::size_t nf = mesh_.number_of_faces();
+    out_.corner_uv.assign(nf, {});
+    out_.vertex_uv.assign(mesh_.number_of_vertices(), Uv{{0, 0}});
+    reached_.assign(3 * nf, 0);
+    for(std::size_t v = 0; v < mesh_.number_of_vertices(); ++v)
+      if(fan_start_[v][0] >= 0) place_vertex(v);
+    // A corner that no fan reached belongs to a second fan of its vertex.
+    for(std::size_t i = 0; i < 3 * nf; ++i)
+      if(!reached_[i])
+        throw Quad_extraction_error("the mesh is not manifold at vertex " +
+                                    std::to_string(mesh_.corner_vertex[i / 3][i % 3]) +
+                                    " (its faces form more than one fan)");
+  }
+
+  /// The corner of vertex v in each face is its reference mapped through the transitions
+  /// crossed on the way around it. Next to a seam the reference is rounded to the dyadic
+  /// grid, so that these maps are exact; elsewhere it is the given uv of its first corner.
+  void place_vertex(std::size_t v)
+  {
+    const Fan_walk walk = walk_fan(v, true);
+    const std::array<int, 2> start = fan_start_[v];
+    const Uv& given = mesh_.corner_uv[std::size_t(start[0])][std::size_t(start[1])];
+    Uv reference = walk.seam ? snap(given) : given;
+    if(walk.closed && !walk.turn.is_identity()) reference = place_cone(v, walk.turn, given);
+    out_.vertex_uv[v] = reference;
+    for(std::size_t i = 0; i < fan_.size(); ++i)
+    {
+      const Uv p = walk.seam ? wedge_[i].apply(reference) : reference;
+      const Uv& raw = mesh_.corner_uv[std::size_t(fan_[i][0])][std::size_t(fan_[i][1])];
+      const double change = distance(p, raw);
+      if(!(change <= scale_tolerance_))
+        throw Quad_extraction_error("the layout is not seamless at vertex " + std::to_string(v) + ": its uv " +
+                                    format_uv(raw) + " in face " + std::to_string(fan_[i][0]) +
+                                    " does not match its uv in the neighbouring faces (expected " + format_uv(p) + ")");
+      out_.max_uv_change = std::max(out_.max_uv_change, change);
+      out_.corner_uv[std::size_t(fan_[i][0])][std::size_t(fan_[i][1])] = p;
+    }
+  }
+
+  /// Vertex v, whose holonomy `W` (the chart of the first corner after one turn) is not the
+  /// identity, is a cone: its reference is the fixed point of W, a half-integer point that
+  /// must be its given uv up to the tolerance. A holonomy without rotation is refused.
+  Uv place_cone(std::size_t v, const Grid_transform& W, const Uv& given)
+  {
+    if(W.quarter_turns == 0)
+      throw Quad_extraction_error("the layout is not seamless around vertex " + std::to_string(v) +
+                                  ": going once around it translates the grid by " + format_uv(W.t) +
+                                  " without rotating it");
+    const Uv reference = fixed_point(W);
+    if(!(distance(reference, given) <= scale_tolerance_))
+      throw Quad_extraction_error("the layout is not seamless at the cone at vertex " + std::to_string(v) +
+                                  ": its uv " + format_uv(given) + " is not the fixed point " +
+                                  format_uv(reference) + " of the charts around it (a half-integer point)");
+    Cone_vertex cone;
+    cone.vertex = int(v);
+    cone.holonomy_quarter_turns = W.quarter_turns;
+    out_.cones.push_back(cone);
+    return reference;
+  }
+
+  /// Border vertices within `border_snap` of a grid line go onto it.
+  void snap_border_vertices()
+  {
+    for(std::size_t v = 0; v < mesh_.number_of_vertices(); ++v)
+      if(fan_start_[v][0] >= 0 && mesh_.on_border[v]) snap_border_vertex(v);
+  }
+
+  /// Moves border vertex v onto the grid lines within `border_snap` of its reference, with its
+  /// corners (each the image of the reference under its face's chart), unless a triangle of
+  /// its fan would fold.
+  void snap_border_vertex(std::size_t v)
+  {
+    Uv target = out_.vertex_uv[v];
+    bool moved = false;
+    for(int a = 0; a < 2; ++a)
+    {
+      const double r = std::round(target[std::size_t(a)]);
+      if(r != target[std::size_t(a)] && std::abs(r - target[std::size_t(a)]) <= border_snap_)
+      {
+        target[std::size_t(a)] = r;
+        moved = true;
+      }
+    }
+    if(!moved) return;
+    walk_fan(v, false);
+    for(std::size_t i = 0; i < fan_.size(); ++i)
+    {
+      std::array<Uv, 3> corners = out_.corner_uv[std::size_t(fan_[i][0])];
+      corners[std::size_t(fan_[i][1])] = wedge_[i].apply(target);
+      if(orientation(corners[0], corners[1], corners[2]) <= 0) return;
+    }
+    for(std::size_t i = 0; i < fan_.size(); ++i)
+      out_.corner_uv[std::size_t(fan_[i][0])][std::size_t(fan_[i][1])] = wedge_[i].apply(target);
+    out_.vertex_uv[v] = target;
+    ++out_.snapped_border_vertices;
+  }
+
+  /// Every triangle must keep its orientation in the layout.
+  void check_orientation() const
+  {
+    for(std::size_t f = 0; f < mesh_.number_of_faces(); ++f)
+    {
+      const auto& c = out_.corner_uv[f];
+      if(orientation(c[0], c[1], c[2]) <= 0)
+        throw Quad_extraction_error("face " + std::to_string(f) +
+                                    " is folded or degenerate in the layout (uv " + format_uv(c[0]) + ", " +
+                                    format_uv(c[1]) + ", " + format_uv(c[2]) +
+                                    "); the quad extraction needs a locally injective layout");
+    }
+  }
+
+  /// The angle sums of the cones in the layout, for the report.
+  void sum_cone_angles()
+  {
+    std::vector<int> cone_of(mesh_.number_of_vertices(), -1);
+    for(std::size_t i = 0; i < out_.cones.size(); ++i) cone_of[std::size_t(out_.cones[i].vertex)] = int(i);
+    for(std::size_t f = 0; f < mesh_.number_of_faces() && !out_.cones.empty(); ++f)
+      for(int k = 0; k < 3; ++k)
+      {
+        const int i = cone_of[std::size_t(mesh_.corner_vertex[f][std::size_t(k)])];
+        if(i < 0) continue;
+        const Uv& p = out_.corner_uv[f][std::size_t(k)];
+        const Uv& a = out_.corner_uv[f][std::size_t((k + 1) % 3)];
+        const Uv& b = out_.corner_uv[f][std::size_t((k + 2) % 3)];
+        const double x0 = a[0] - p[0], y0 = a[1] - p[1], x1 = b[0] - p[0], y1 = b[1] - p[1];
+        out_.cones[std::size_t(i)].angle_sum += std::atan2(x0 * y1 - y0 * x1, x0 * x1 + y0 * y1);
+      }
+  }
+
+  const Layout_mesh& mesh_;
+  const double tolerance_, border_snap_;
+  double extent_ = 1, quantum_ = 0, scale_tolerance_ = 0;
+  Consistent_layout out_;
+  std::vector<std::array<int, 2>> fan_start_; // per vertex, (face, corner)
+  std::vector<char> reached_;                 // per corner
+  std::vector<std::array<int, 2>> fan_;       // of the last walk
+  std::vector<Grid_transform> wedge_;         // of the last walk: first corner's chart -> this corner's
+};
+
 /// Computes the transitions, checks that the layout is seamless up to `tolerance` (grid
 /// units), and rounds the corners to exactly consistent positions. A border vertex whose
 /// coordinate is within `border_snap` of an integer is put on that grid line, unless that
@@ -187,233 +493,7 @@ struct Consistent_layout
 /// that is a curvature line) would otherwise zigzag across it and leave slivers.
 inline Consistent_layout make_consistent_layout(const Layout_mesh& mesh, double tolerance, double border_snap = 0)
 {
-  const std::size_t nf = mesh.number_of_faces(), ne = mesh.number_of_edges();
-  Consistent_layout out;
-  out.edge_transition.resize(ne);
-
-  double extent = 1;
-  for(const auto& face : mesh.corner_uv)
-    for(const Uv& p : face)
-    {
-      if(!std::isfinite(p[0]) || !std::isfinite(p[1]))
-        throw Quad_extraction_error("the layout has a non-finite uv coordinate");
-      extent = std::max({extent, std::abs(p[0]), std::abs(p[1])});
-    }
-  const int exponent = std::ilogb(extent) + 2; // 2^exponent > 2 * extent
-  if(exponent > 40)
-    throw Quad_extraction_error("the layout's uv coordinates reach " + std::to_string(extent) +
-                                " grid units; the grid would have more than 2^40 lines");
-  const double quantum = std::ldexp(1.0, exponent - 49);
-  const double scale_tolerance = tolerance * std::max(1.0, extent);
-  auto snap = [quantum](const Uv& p) { return Uv{{std::round(p[0] / quantum) * quantum, std::round(p[1] / quantum) * quantum}}; };
-  auto distance = [](const Uv& a, const Uv& b) { return std::max(std::abs(a[0] - b[0]), std::abs(a[1] - b[1])); };
-
-  // The transition of every interior edge, from the uv of its two ends on both sides.
-  for(std::size_t e = 0; e < ne; ++e)
-  {
-    const std::array<int, 4> s = mesh.edge_faces(e);
-    if(s[2] < 0) continue;
-    const auto& cf = mesh.corner_uv[std::size_t(s[0])];
-    const auto& cg = mesh.corner_uv[std::size_t(s[2])];
-    // Side s[1] of f runs from corner s[1]+2 (a) to corner s[1] (b); side s[3] of g the other way.
-    const Uv af = cf[std::size_t((s[1] + 2) % 3)], bf = cf[std::size_t(s[1])];
-    const Uv bg = cg[std::size_t((s[3] + 2) % 3)], ag = cg[std::size_t(s[3])];
-    Grid_transform T;
-    if(!(af == ag && bf == bg))
-    {
-      const double df[2] = {bf[0] - af[0], bf[1] - af[1]}, dg[2] = {bg[0] - ag[0], bg[1] - ag[1]};
-      const double turn = std::atan2(df[0] * dg[1] - df[1] * dg[0], df[0] * dg[0] + df[1] * dg[1]);
-      T.quarter_turns = int(std::lround(turn / (0.5 * pi))) & 3;
-      const Uv r = Grid_transform::rotate(af, T.quarter_turns);
-      T.t = {{std::round(ag[0] - r[0]), std::round(ag[1] - r[1])}};
-      const double residual = std::max(distance(T.apply(af), ag), distance(T.apply(bf), bg));
-      if(!(residual <= scale_tolerance))
-      {
-        const Uv tr{{ag[0] - r[0], ag[1] - r[1]}};
-        throw Quad_extraction_error(
-          "the layout is not seamless across " + mesh.edge_name(e) +
-          ": its two sides differ by more than a rotation by a multiple of pi/2 and an integer translation "
-          "(nearest: " + std::to_string(90 * T.quarter_turns) + " degrees and translation " + format_uv(tr) +
-          ", residual " + std::to_string(residual) + " grid units)");
-      }
-    }
-    out.edge_transition[e] = T;
-    if(!T.is_identity()) ++out.seam_edges;
-  }
-
-  // Corners around each vertex, in rotation order: from corner k of f across side k+1 to
-  // the corner of the same vertex in the next face. A border vertex's fan starts at the
-  // corner whose side k is a border edge.
-  std::vector<std::array<int, 2>> fan_start(mesh.number_of_vertices(), {{-1, -1}});
-  for(std::size_t f = 0; f < nf; ++f)
-    for(int k = 0; k < 3; ++k)
-    {
-      auto& c = fan_start[std::size_t(mesh.corner_vertex[f][std::size_t(k)])];
-      if(c[0] < 0 || (mesh.is_border_edge(mesh.side_edge[f][std::size_t(k)]) &&
-                      !mesh.is_border_edge(mesh.side_edge[std::size_t(c[0])][std::size_t(c[1])])))
-        c = {{int(f), k}};
-    }
-
-  // Every vertex gets one reference position; its corner in each face is the reference
-  // mapped through the transitions crossed on the way around it. A vertex next to a seam has
-  // its reference rounded to the dyadic grid, so that these maps are exact; the corners of
-  // every other vertex keep their given value (those of its first corner).
-  out.corner_uv.assign(nf, {});
-  out.vertex_uv.assign(mesh.number_of_vertices(), Uv{{0, 0}});
-  std::vector<char> reached(3 * nf, 0);
-  std::vector<std::array<int, 2>> fan;
-  std::vector<Grid_transform> wedge;
-  for(std::size_t v = 0; v < mesh.number_of_vertices(); ++v)
-  {
-    const auto start = fan_start[v];
-    if(start[0] < 0) continue;
-    fan.clear();
-    wedge.clear();
-    std::array<int, 2> c = start;
-    Grid_transform W;
-    bool closed = false, seam = false;
-    for(;;)
-    {
-      std::size_t corner = 3 * std::size_t(c[0]) + std::size_t(c[1]);
-      if(reached[corner]) throw Quad_extraction_error("the mesh is not manifold at vertex " + std::to_string(v));
-      reached[corner] = 1;
-      fan.push_back(c);
-      wedge.push_back(W);
-      const int side = (c[1] + 1) % 3;
-      const auto next = mesh.across(c[0], side);
-      if(next[0] < 0) break;
-      const std::size_t e = std::size_t(mesh.side_edge[std::size_t(c[0])][std::size_t(side)]);
-      if(!out.edge_transition[e].is_identity())
-      {
-        seam = true;
-        const Grid_transform& T = out.edge_transition[e];
-        W = compose(mesh.is_canonical_side(c[0], side) ? T : T.inverse(), W);
-      }
-      if(next == start)
-      {
-        closed = true;
-        break;
-      }
-      c = next;
-    }
-    const Uv& given = mesh.corner_uv[std::size_t(start[0])][std::size_t(start[1])];
-    Uv reference = seam ? snap(given) : given;
-    if(closed && !W.is_identity())
-    {
-      // W is the holonomy: the chart of the first corner after one turn.
-      if(W.quarter_turns == 0)
-        throw Quad_extraction_error("the layout is not seamless around vertex " + std::to_string(v) +
-                                    ": going once around it translates the grid by " + format_uv(W.t) +
-                                    " without rotating it");
-      reference = fixed_point(W);
-      if(!(distance(reference, given) <= scale_tolerance))
-        throw Quad_extraction_error("the layout is not seamless at the cone at vertex " + std::to_string(v) +
-                                    ": its uv " + format_uv(given) + " is not the fixed point " +
-                                    format_uv(reference) + " of the charts around it (a half-integer point)");
-      Cone_vertex cone;
-      cone.vertex = int(v);
-      cone.holonomy_quarter_turns = W.quarter_turns;
-      out.cones.push_back(cone);
-    }
-    out.vertex_uv[v] = reference;
-    for(std::size_t i = 0; i < fan.size(); ++i)
-    {
-      const Uv p = seam ? wedge[i].apply(reference) : reference;
-      const Uv& raw = mesh.corner_uv[std::size_t(fan[i][0])][std::size_t(fan[i][1])];
-      const double change = distance(p, raw);
-      if(!(change <= scale_tolerance))
-        throw Quad_extraction_error("the layout is not seamless at vertex " + std::to_string(v) + ": its uv " +
-                                    format_uv(raw) + " in face " + std::to_string(fan[i][0]) +
-                                    " does not match its uv in the neighbouring faces (expected " + format_uv(p) + ")");
-      out.max_uv_change = std::max(out.max_uv_change, change);
-      out.corner_uv[std::size_t(fan[i][0])][std::size_t(fan[i][1])] = p;
-    }
-  }
-  // A corner that no fan reached belongs to a second fan of its vertex.
-  for(std::size_t i = 0; i < 3 * nf; ++i)
-    if(!reached[i])
-      throw Quad_extraction_error("the mesh is not manifold at vertex " + std::to_string(mesh.corner_vertex[i / 3][i % 3]) +
-                                  " (its faces form more than one fan)");
-
-  // Border vertices within round-off of a grid line go onto it.
-  if(border_snap > 0)
-    for(std::size_t v = 0; v < mesh.number_of_vertices(); ++v)
-    {
-      const auto start = fan_start[v];
-      if(start[0] < 0 || !mesh.on_border[v]) continue;
-      Uv target = out.vertex_uv[v];
-      bool moved = false;
-      for(int a = 0; a < 2; ++a)
-      {
-        const double r = std::round(target[std::size_t(a)]);
-        if(r != target[std::size_t(a)] && std::abs(r - target[std::size_t(a)]) <= border_snap)
-        {
-          target[std::size_t(a)] = r;
-          moved = true;
-        }
-      }
-      if(!moved) continue;
-      // The corners of the fan, each the image of the reference under its face's chart:
-      // recovered as the map that takes the old reference to the old corner.
-      fan.clear();
-      wedge.clear();
-      std::array<int, 2> c = start;
-      Grid_transform W;
-      for(;;)
-      {
-        fan.push_back(c);
-        wedge.push_back(W);
-        const int side = (c[1] + 1) % 3;
-        const auto next = mesh.across(c[0], side);
-        if(next[0] < 0 || next == start) break;
-        const std::size_t e = std::size_t(mesh.side_edge[std::size_t(c[0])][std::size_t(side)]);
-        if(!out.edge_transition[e].is_identity())
-        {
-          const Grid_transform& T = out.edge_transition[e];
-          W = compose(mesh.is_canonical_side(c[0], side) ? T : T.inverse(), W);
-        }
-        c = next;
-      }
-      bool folds = false;
-      for(std::size_t i = 0; i < fan.size() && !folds; ++i)
-      {
-        std::array<Uv, 3> corners = out.corner_uv[std::size_t(fan[i][0])];
-        corners[std::size_t(fan[i][1])] = wedge[i].apply(target);
-        folds = orientation(corners[0], corners[1], corners[2]) <= 0;
-      }
-      if(folds) continue;
-      for(std::size_t i = 0; i < fan.size(); ++i)
-        out.corner_uv[std::size_t(fan[i][0])][std::size_t(fan[i][1])] = wedge[i].apply(target);
-      out.vertex_uv[v] = target;
-      ++out.snapped_border_vertices;
-    }
-
-  // The folds: every triangle must keep its orientation in the layout.
-  for(std::size_t f = 0; f < nf; ++f)
-  {
-    const auto& c = out.corner_uv[f];
-    if(orientation(c[0], c[1], c[2]) <= 0)
-      throw Quad_extraction_error("face " + std::to_string(f) +
-                                  " is folded or degenerate in the layout (uv " + format_uv(c[0]) + ", " +
-                                  format_uv(c[1]) + ", " + format_uv(c[2]) +
-                                  "); the quad extraction needs a locally injective layout");
-  }
-
-  // Angle sums of the cones, for the report.
-  std::vector<int> cone_of(mesh.number_of_vertices(), -1);
-  for(std::size_t i = 0; i < out.cones.size(); ++i) cone_of[std::size_t(out.cones[i].vertex)] = int(i);
-  for(std::size_t f = 0; f < nf && !out.cones.empty(); ++f)
-    for(int k = 0; k < 3; ++k)
-    {
-      const int i = cone_of[std::size_t(mesh.corner_vertex[f][std::size_t(k)])];
-      if(i < 0) continue;
-      const Uv& p = out.corner_uv[f][std::size_t(k)];
-      const Uv& a = out.corner_uv[f][std::size_t((k + 1) % 3)];
-      const Uv& b = out.corner_uv[f][std::size_t((k + 2) % 3)];
-      const double x0 = a[0] - p[0], y0 = a[1] - p[1], x1 = b[0] - p[0], y1 = b[1] - p[1];
-      out.cones[std::size_t(i)].angle_sum += std::atan2(x0 * y1 - y0 * x1, x0 * x1 + y0 * y1);
-    }
-  return out;
+  return Consistent_layout_builder(mesh, tolerance, border_snap)();
 }
 
 } // namespace quad_extraction

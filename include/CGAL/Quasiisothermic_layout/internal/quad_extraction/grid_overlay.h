@@ -130,38 +130,83 @@ inline int sign(double x) { return (x > 0) - (x < 0); }
 
 } // namespace overlay_detail
 
-/// Cuts every triangle of the seamless layout by the integer grid.
-inline Grid_overlay build_grid_overlay(const Layout_mesh& mesh, const Consistent_layout& layout)
+/// The overlay of `build_grid_overlay()`, one member per step: the crossings of every edge
+/// with the grid lines; then face by face, its corners and side crossings as points of its
+/// chart, the crossings indexed by grid line, the cut into strips between the u lines and of
+/// every strip into pieces between the v lines, and the twins of the chords inside the face;
+/// last the twins across the edges.
+class Grid_overlay_builder
 {
-  using namespace overlay_detail;
-  const std::size_t nf = mesh.number_of_faces(), ne = mesh.number_of_edges();
-  Grid_overlay G;
-  G.number_of_mesh_vertices = mesh.number_of_vertices();
-  const int nv = int(mesh.number_of_vertices());
+public:
+  Grid_overlay_builder(const Layout_mesh& mesh, const Consistent_layout& layout)
+    : mesh_(mesh), layout_(layout), nv_(int(mesh.number_of_vertices()))
+  {}
 
-  // Crossings of every edge, in the chart of its canonical side, ordered along it.
-  G.crossing_begin.resize(ne + 1);
-  std::vector<Grid_integer> line_values[2];
-  for(std::size_t e = 0; e < ne; ++e)
+  /// Builds the overlay once; throws `Quad_extraction_error` where its parts do not fit.
+  Grid_overlay operator()()
   {
-    G.crossing_begin[e] = G.crossings.size();
-    const std::array<int, 4> s = mesh.edge_faces(e);
-    const Uv A = layout.corner_uv[std::size_t(s[0])][std::size_t((s[1] + 2) % 3)];
-    const Uv B = layout.corner_uv[std::size_t(s[0])][std::size_t(s[1])];
-    const double d[2] = {B[0] - A[0], B[1] - A[1]};
-    for(int a = 0; a < 2; ++a)
+    find_edge_crossings();
+    start_pieces();
+    for(std::size_t f = 0; f < mesh_.number_of_faces(); ++f) cut_face(f);
+    link_edge_twins();
+    return std::move(G_);
+  }
+
+private:
+  using Local_point = overlay_detail::Local_point;
+  using Support = overlay_detail::Support;
+  using Entry = overlay_detail::Entry;
+  using Polygon = overlay_detail::Polygon;
+
+  /// The crossings of one side of the face with the lines of one axis, by line.
+  struct Side_index
+  {
+    Grid_integer first = 0;
+    int step = 0;
+    std::vector<int> point; // ordinal -> local point
+  };
+
+  /// The first slot of edge e in `slot_side_`.
+  std::size_t slot_begin(std::size_t e) const { return G_.crossing_begin[e] + e; }
+
+  /// The crossings of every edge, in the chart of its canonical side, ordered along it: each
+  /// is computed once, and both sides of the edge see the same points.
+  void find_edge_crossings()
+  {
+    const std::size_t ne = mesh_.number_of_edges();
+    G_.number_of_mesh_vertices = mesh_.number_of_vertices();
+    G_.crossing_begin.resize(ne + 1);
+    for(std::size_t e = 0; e < ne; ++e)
     {
-      auto& list = line_values[a];
-      list.clear();
-      if(A[a] < B[a])
-        for(double x = std::floor(A[a]) + 1; x < B[a]; ++x) list.push_back(Grid_integer(x));
-      else if(A[a] > B[a])
-        for(double x = std::ceil(A[a]) - 1; x > B[a]; --x) list.push_back(Grid_integer(x));
+      G_.crossing_begin[e] = G_.crossings.size();
+      find_crossings_of_edge(e);
     }
-    const int slope_sign = sign(d[0]) * sign(d[1]);
+    G_.crossing_begin[ne] = G_.crossings.size();
+  }
+
+  /// The values of the lines {x[a] = value} strictly between A and B, in order from A.
+  static void lines_between(const Uv& A, const Uv& B, int a, std::vector<Grid_integer>& list)
+  {
+    list.clear();
+    if(A[a] < B[a])
+      for(double x = std::floor(A[a]) + 1; x < B[a]; ++x) list.push_back(Grid_integer(x));
+    else if(A[a] > B[a])
+      for(double x = std::ceil(A[a]) - 1; x > B[a]; --x) list.push_back(Grid_integer(x));
+  }
+
+  /// The crossings of edge e with the u and the v lines, merged in order along the edge by
+  /// an exact orientation test: a grid point on the edge is one crossing of both lines.
+  void find_crossings_of_edge(std::size_t e)
+  {
+    const std::array<int, 4> s = mesh_.edge_faces(e);
+    const Uv A = layout_.corner_uv[std::size_t(s[0])][std::size_t((s[1] + 2) % 3)];
+    const Uv B = layout_.corner_uv[std::size_t(s[0])][std::size_t(s[1])];
+    const double d[2] = {B[0] - A[0], B[1] - A[1]};
+    for(int a = 0; a < 2; ++a) lines_between(A, B, a, line_values_[a]);
+    const int slope_sign = overlay_detail::sign(d[0]) * overlay_detail::sign(d[1]);
     std::size_t iu = 0, iv = 0;
-    const auto& U = line_values[0];
-    const auto& V = line_values[1];
+    const auto& U = line_values_[0];
+    const auto& V = line_values_[1];
     while(iu < U.size() || iv < V.size())
     {
       Edge_crossing c;
@@ -191,48 +236,63 @@ inline Grid_overlay build_grid_overlay(const Layout_mesh& mesh, const Consistent
           c.value[a] = Grid_integer(A[a]);
         }
       c.lambda = std::min(1.0, std::max(0.0, c.lambda));
-      G.crossings.push_back(c);
-      G.crossing_edge.push_back(int(e));
+      G_.crossings.push_back(c);
+      G_.crossing_edge.push_back(int(e));
     }
   }
-  G.crossing_begin[ne] = G.crossings.size();
 
-  // Slots: the segments between consecutive points along an edge, n + 1 per edge with n
-  // crossings, each with the side of the piece on either side of the edge.
-  std::vector<std::array<int, 2>> slot_side(G.crossings.size() + ne, {{-1, -1}});
-  auto slot_begin = [&](std::size_t e) { return G.crossing_begin[e] + e; };
-
-  G.vertex_piece.assign(mesh.number_of_vertices(), -1);
-  G.piece_begin.reserve(nf + G.crossings.size() + 1);
-  G.piece_face.reserve(nf + G.crossings.size());
-  G.sides.reserve(3 * nf + 4 * G.crossings.size());
-  G.piece_begin.push_back(0);
-
-  std::vector<Local_point> points;
-  Polygon triangle, rest, left, right, strip_rest;
-  std::vector<Polygon> strips;
-  std::vector<Grid_integer> strip_right; // the u line on the right of each strip
-  std::vector<std::tuple<int, int, int>> chords; // (smaller id, larger id, side)
-  std::vector<std::pair<Grid_integer, int>> previous_points, current_points; // (v, local point)
-  struct Side_index
+  /// The slots: the segments between consecutive points along an edge, n + 1 per edge with n
+  /// crossings, each with the side of the piece on either side of the edge.
+  void start_pieces()
   {
-    Grid_integer first = 0;
-    int step = 0;
-    std::vector<int> point; // ordinal -> local point
-  };
-  std::array<std::array<Side_index, 2>, 3> side_index;
-  std::array<int, 3> side_count{}, side_first_point{};
-  std::array<bool, 3> side_canonical{}, side_on_grid{};
+    const std::size_t nf = mesh_.number_of_faces();
+    slot_side_.assign(G_.crossings.size() + mesh_.number_of_edges(), {{-1, -1}});
+    G_.vertex_piece.assign(mesh_.number_of_vertices(), -1);
+    G_.piece_begin.reserve(nf + G_.crossings.size() + 1);
+    G_.piece_face.reserve(nf + G_.crossings.size());
+    G_.sides.reserve(3 * nf + 4 * G_.crossings.size());
+    G_.piece_begin.push_back(0);
+  }
 
-  for(std::size_t f = 0; f < nf; ++f)
+  /// Cuts face f into its pieces: the triangle into strips between consecutive u lines, the
+  /// strips into pieces between consecutive v lines. Most triangles of a fine mesh meet no
+  /// grid line: they are one piece.
+  void cut_face(std::size_t f)
   {
-    const auto& P = layout.corner_uv[f];
-    points.clear();
-    chords.clear();
+    f_ = f;
+    points_.clear();
+    chords_.clear();
+    add_corners();
+    // The triangle: corner 2 -> (side 0) -> corner 0 -> (side 1) -> corner 1 -> (side 2).
+    // The crossings become vertices as the grid lines cut the sides.
+    triangle_ = {{2, Support{0, 0, 0}}, {0, Support{1, 0, 0}}, {1, Support{2, 0, 0}}};
+    if(is_uncut())
+    {
+      describe_uncut_sides();
+      emit_piece(triangle_);
+      return;
+    }
+    for(int k = 0; k < 3; ++k)
+    {
+      add_side_crossings(k);
+      index_side_crossings(k);
+    }
+    previous_line_ = current_line_ = 0;
+    previous_points_.clear();
+    current_points_.clear();
+    cut_into_strips();
+    cut_strips_into_pieces();
+    pair_chords();
+  }
+
+  /// The corners of face f as its local points 0, 1, 2, with the grid lines they lie on.
+  void add_corners()
+  {
+    const auto& P = layout_.corner_uv[f_];
     for(int k = 0; k < 3; ++k)
     {
       Local_point c;
-      c.id = mesh.corner_vertex[f][std::size_t(k)];
+      c.id = mesh_.corner_vertex[f_][std::size_t(k)];
       c.kind = Local_point::corner;
       c.index = k;
       for(int a = 0; a < 2; ++a)
@@ -242,345 +302,408 @@ inline Grid_overlay build_grid_overlay(const Layout_mesh& mesh, const Consistent
           c.value[a] = Grid_integer(P[std::size_t(k)][std::size_t(a)]);
         }
       c.approximate = P[std::size_t(k)];
-      points.push_back(c);
+      points_.push_back(c);
     }
-    // Most triangles of a fine mesh meet no grid line: they are one piece.
-    bool uncut = true;
-    for(int k = 0; k < 3 && uncut; ++k)
+  }
+
+  /// Whether no grid line crosses the interior of a side of face f.
+  bool is_uncut() const
+  {
+    for(int k = 0; k < 3; ++k)
     {
-      const std::size_t e = std::size_t(mesh.side_edge[f][std::size_t(k)]);
-      uncut = G.crossing_begin[e + 1] == G.crossing_begin[e];
+      const std::size_t e = std::size_t(mesh_.side_edge[f_][std::size_t(k)]);
+      if(G_.crossing_begin[e + 1] != G_.crossing_begin[e]) return false;
     }
-    if(uncut)
+    return true;
+  }
+
+  /// The sides of an uncut face: no crossings, and whether each lies on a grid line.
+  void describe_uncut_sides()
+  {
+    const auto& P = layout_.corner_uv[f_];
+    for(int k = 0; k < 3; ++k)
     {
-      for(int k = 0; k < 3; ++k)
-      {
-        const Uv& A = P[std::size_t((k + 2) % 3)];
-        const Uv& B = P[std::size_t(k)];
-        side_count[std::size_t(k)] = 0;
-        side_canonical[std::size_t(k)] = mesh.is_canonical_side(int(f), k);
-        side_on_grid[std::size_t(k)] = (A[0] == B[0] && is_integer(A[0])) || (A[1] == B[1] && is_integer(A[1]));
-      }
-    }
-    // The crossings of each side, in the face's chart and order.
-    for(int k = 0; k < 3 && !uncut; ++k)
-    {
-      const std::size_t e = std::size_t(mesh.side_edge[f][std::size_t(k)]);
-      const bool canonical = mesh.is_canonical_side(int(f), k);
-      side_canonical[std::size_t(k)] = canonical;
-      const Grid_transform& T = layout.edge_transition[e];
-      const std::size_t b = G.crossing_begin[e], n = G.crossing_begin[e + 1] - b;
-      side_count[std::size_t(k)] = int(n);
-      side_first_point[std::size_t(k)] = int(points.size());
       const Uv& A = P[std::size_t((k + 2) % 3)];
       const Uv& B = P[std::size_t(k)];
+      side_count_[std::size_t(k)] = 0;
+      side_canonical_[std::size_t(k)] = mesh_.is_canonical_side(int(f_), k);
+      side_on_grid_[std::size_t(k)] = (A[0] == B[0] && is_integer(A[0])) || (A[1] == B[1] && is_integer(A[1]));
+    }
+  }
+
+  /// The crossings of side k of face f as local points, in the face's order along the side,
+  /// with their grid lines mapped into the face's chart by the exact transition of the edge.
+  void add_side_crossings(int k)
+  {
+    const std::size_t e = std::size_t(mesh_.side_edge[f_][std::size_t(k)]);
+    const bool canonical = mesh_.is_canonical_side(int(f_), k);
+    side_canonical_[std::size_t(k)] = canonical;
+    const Grid_transform& T = layout_.edge_transition[e];
+    const std::size_t b = G_.crossing_begin[e], n = G_.crossing_begin[e + 1] - b;
+    side_count_[std::size_t(k)] = int(n);
+    side_first_point_[std::size_t(k)] = int(points_.size());
+    const Uv& A = layout_.corner_uv[f_][std::size_t((k + 2) % 3)];
+    const Uv& B = layout_.corner_uv[f_][std::size_t(k)];
+    for(std::size_t q = 0; q < n; ++q)
+    {
+      const std::size_t cq = canonical ? q : n - 1 - q;
+      const Edge_crossing& c = G_.crossings[b + cq];
+      Local_point lp;
+      lp.id = nv_ + int(b + cq);
+      lp.kind = Local_point::side_crossing;
+      lp.index = k;
+      lp.position = int(q);
+      if(canonical || T.is_identity())
+      {
+        for(int a = 0; a < 2; ++a)
+        {
+          lp.on[a] = c.on[a];
+          lp.value[a] = c.value[a];
+        }
+      }
+      else if(c.on[0] && c.on[1])
+      {
+        const Uv p = T.apply(Uv{{double(c.value[0]), double(c.value[1])}});
+        lp.on[0] = lp.on[1] = true;
+        lp.value[0] = Grid_integer(p[0]);
+        lp.value[1] = Grid_integer(p[1]);
+      }
+      else
+      {
+        const int a = c.on[0] ? 0 : 1;
+        const auto line = T.apply_to_line(a, c.value[a]);
+        lp.on[line.first] = true;
+        lp.value[line.first] = line.second;
+      }
+      const double t = canonical ? c.lambda : 1 - c.lambda;
+      lp.approximate = {{A[0] + t * (B[0] - A[0]), A[1] + t * (B[1] - A[1])}};
+      points_.push_back(lp);
+    }
+  }
+
+  /// Indexes the crossings of side k by grid line, and checks them against this chart: the
+  /// side must meet every line of each axis between its ends, in order, once.
+  void index_side_crossings(int k)
+  {
+    const std::size_t e = std::size_t(mesh_.side_edge[f_][std::size_t(k)]);
+    const std::size_t n = std::size_t(side_count_[std::size_t(k)]);
+    const Uv& A = layout_.corner_uv[f_][std::size_t((k + 2) % 3)];
+    const Uv& B = layout_.corner_uv[f_][std::size_t(k)];
+    side_on_grid_[std::size_t(k)] = false;
+    for(int a = 0; a < 2; ++a)
+    {
+      Side_index& index = side_index_[std::size_t(k)][std::size_t(a)];
+      index.point.clear();
+      index.step = A[a] < B[a] ? 1 : (A[a] > B[a] ? -1 : 0);
+      index.first = index.step > 0 ? Grid_integer(std::floor(A[a]) + 1) : Grid_integer(std::ceil(A[a]) - 1);
+      if(index.step == 0)
+      {
+        // No grid line of this axis crosses the side; it may lie on one.
+        if(is_integer(A[a])) side_on_grid_[std::size_t(k)] = true;
+        continue;
+      }
       for(std::size_t q = 0; q < n; ++q)
       {
-        const std::size_t cq = canonical ? q : n - 1 - q;
-        const Edge_crossing& c = G.crossings[b + cq];
-        Local_point lp;
-        lp.id = nv + int(b + cq);
-        lp.kind = Local_point::side_crossing;
-        lp.index = k;
-        lp.position = int(q);
-        if(canonical || T.is_identity())
+        const Local_point& lp = points_[std::size_t(side_first_point_[std::size_t(k)]) + q];
+        if(!lp.on[a]) continue;
+        if(lp.value[a] != index.first + Grid_integer(index.step) * Grid_integer(index.point.size()))
+          throw Quad_extraction_error("internal error: the crossings of " + mesh_.edge_name(e) +
+                                      " do not match between its two sides");
+        index.point.push_back(side_first_point_[std::size_t(k)] + int(q));
+      }
+      const Grid_integer count =
+        index.step > 0 ? Grid_integer(std::ceil(B[a])) - index.first : index.first - Grid_integer(std::floor(B[a]));
+      if(count != Grid_integer(index.point.size()))
+        throw Quad_extraction_error("internal error: the crossings of " + mesh_.edge_name(e) +
+                                    " do not match between its two sides");
+    }
+  }
+
+  /// Which side of the line {x[axis] = c} local point p is on, exactly.
+  int classify(const Local_point& p, int axis, Grid_integer c) const
+  {
+    const auto& P = layout_.corner_uv[f_];
+    if(p.on[axis]) return (p.value[axis] > c) - (p.value[axis] < c);
+    if(p.kind == Local_point::corner)
+    {
+      const double x = P[std::size_t(p.index)][std::size_t(axis)], y = double(c);
+      return (x > y) - (x < y);
+    }
+    // A crossing of side k with the line {x[other] = value[other]} only.
+    const int k = p.index, other = 1 - axis;
+    const Uv& A = P[std::size_t((k + 2) % 3)];
+    const Uv& B = P[std::size_t(k)];
+    Uv q;
+    q[std::size_t(axis)] = double(c);
+    q[std::size_t(other)] = double(p.value[other]);
+    const int o = orientation(A, B, q);
+    // For X on AB and Q on the same line {x[other] = const}: the orientation of (A, B, Q)
+    // is sign(dv) * (u_X - u_Q) for axis u, and -sign(du) * (v_X - v_Q) for axis v.
+    return axis == 0 ? o * overlay_detail::sign(B[1] - A[1]) : -o * overlay_detail::sign(B[0] - A[0]);
+  }
+
+  /// The local point where the polygon side with support `s` meets the line {x[axis] = c}: a
+  /// crossing of a triangle side, or a grid point on a u chord (the v lines cut the strips),
+  /// made by the strip on the left of the chord and found again, in increasing v, by the
+  /// strip on its right.
+  int intersection(const Support& s, int axis, Grid_integer c)
+  {
+    if(s.side >= 0)
+    {
+      const Side_index& index = side_index_[std::size_t(s.side)][std::size_t(axis)];
+      const Grid_integer ordinal = (c - index.first) * Grid_integer(index.step);
+      if(index.step == 0 || ordinal < 0 || ordinal >= Grid_integer(index.point.size()))
+        throw Quad_extraction_error("internal error: a grid line misses a crossing of face " + std::to_string(f_));
+      return index.point[std::size_t(ordinal)];
+    }
+    if(s.value == previous_line_)
+    {
+      auto it = std::lower_bound(previous_points_.begin(), previous_points_.end(), std::make_pair(c, -1));
+      if(it == previous_points_.end() || it->first != c)
+        throw Quad_extraction_error("internal error: a grid point of face " + std::to_string(f_) +
+                                    " is seen from one side of its grid line only");
+      return it->second;
+    }
+    if(s.value != current_line_)
+      throw Quad_extraction_error("internal error: a chord of face " + std::to_string(f_) + " is out of order");
+    Local_point lp;
+    lp.id = nv_ + int(G_.crossings.size() + G_.face_point_face.size());
+    lp.kind = Local_point::grid_point;
+    lp.on[0] = lp.on[1] = true;
+    lp.value[0] = s.value;
+    lp.value[1] = c;
+    lp.approximate = {{double(s.value), double(c)}};
+    G_.face_point_face.push_back(int(f_));
+    G_.face_point_grid.push_back({{s.value, c}});
+    const int index = int(points_.size());
+    points_.push_back(lp);
+    current_points_.emplace_back(c, index);
+    return index;
+  }
+
+  /// Splits a convex polygon by {x[axis] = c} into the parts below and above the line.
+  void split(const Polygon& poly, int axis, Grid_integer c, Polygon& below, Polygon& above)
+  {
+    below.clear();
+    above.clear();
+    const std::size_t n = poly.size();
+    cls_.resize(n);
+    bool negative = false, positive = false;
+    for(std::size_t i = 0; i < n; ++i)
+    {
+      cls_[i] = classify(points_[std::size_t(poly[i].point)], axis, c);
+      negative |= cls_[i] < 0;
+      positive |= cls_[i] > 0;
+    }
+    if(!positive)
+    {
+      below = poly;
+      return;
+    }
+    if(!negative)
+    {
+      above = poly;
+      return;
+    }
+    const Support chord{-1, axis, c};
+    for(std::size_t i = 0; i < n; ++i)
+    {
+      const std::size_t j = (i + 1) % n;
+      const int si = cls_[i], sj = cls_[j];
+      const Entry& entry = poly[i];
+      if(si <= 0) below.push_back({entry.point, (si == 0 && sj > 0) ? chord : entry.support});
+      if(si >= 0) above.push_back({entry.point, (si == 0 && sj < 0) ? chord : entry.support});
+      if(si * sj < 0)
+      {
+        const int x = intersection(entry.support, axis, c);
+        if(si < 0)
         {
-          for(int a = 0; a < 2; ++a)
-          {
-            lp.on[a] = c.on[a];
-            lp.value[a] = c.value[a];
-          }
-        }
-        else if(c.on[0] && c.on[1])
-        {
-          const Uv p = T.apply(Uv{{double(c.value[0]), double(c.value[1])}});
-          lp.on[0] = lp.on[1] = true;
-          lp.value[0] = Grid_integer(p[0]);
-          lp.value[1] = Grid_integer(p[1]);
+          below.push_back({x, chord});
+          above.push_back({x, entry.support});
         }
         else
         {
-          const int a = c.on[0] ? 0 : 1;
-          const auto line = T.apply_to_line(a, c.value[a]);
-          lp.on[line.first] = true;
-          lp.value[line.first] = line.second;
-        }
-        const double t = canonical ? c.lambda : 1 - c.lambda;
-        lp.approximate = {{A[0] + t * (B[0] - A[0]), A[1] + t * (B[1] - A[1])}};
-        points.push_back(lp);
-      }
-      // Index the crossings by grid line, and check them against this chart.
-      side_on_grid[std::size_t(k)] = false;
-      for(int a = 0; a < 2; ++a)
-      {
-        Side_index& index = side_index[std::size_t(k)][std::size_t(a)];
-        index.point.clear();
-        index.step = A[a] < B[a] ? 1 : (A[a] > B[a] ? -1 : 0);
-        index.first = index.step > 0 ? Grid_integer(std::floor(A[a]) + 1) : Grid_integer(std::ceil(A[a]) - 1);
-        if(index.step == 0)
-        {
-          // No grid line of this axis crosses the side; it may lie on one.
-          if(is_integer(A[a])) side_on_grid[std::size_t(k)] = true;
-          continue;
-        }
-        for(std::size_t q = 0; q < n; ++q)
-        {
-          const Local_point& lp = points[std::size_t(side_first_point[std::size_t(k)]) + q];
-          if(!lp.on[a]) continue;
-          if(lp.value[a] != index.first + Grid_integer(index.step) * Grid_integer(index.point.size()))
-            throw Quad_extraction_error("internal error: the crossings of " + mesh.edge_name(e) +
-                                        " do not match between its two sides");
-          index.point.push_back(side_first_point[std::size_t(k)] + int(q));
-        }
-        {
-          const Grid_integer count =
-            index.step > 0 ? Grid_integer(std::ceil(B[a])) - index.first : index.first - Grid_integer(std::floor(B[a]));
-          if(count != Grid_integer(index.point.size()))
-            throw Quad_extraction_error("internal error: the crossings of " + mesh.edge_name(e) +
-                                        " do not match between its two sides");
+          above.push_back({x, chord});
+          below.push_back({x, entry.support});
         }
       }
     }
+  }
 
-    // Which side of the line {x[axis] = c} a local point is on.
-    auto classify = [&](const Local_point& p, int axis, Grid_integer c) -> int {
-      if(p.on[axis]) return (p.value[axis] > c) - (p.value[axis] < c);
-      if(p.kind == Local_point::corner)
-      {
-        const double x = P[std::size_t(p.index)][std::size_t(axis)], y = double(c);
-        return (x > y) - (x < y);
-      }
-      // A crossing of side k with the line {x[other] = value[other]} only.
-      const int k = p.index, other = 1 - axis;
-      const Uv& A = P[std::size_t((k + 2) % 3)];
-      const Uv& B = P[std::size_t(k)];
-      Uv q;
-      q[std::size_t(axis)] = double(c);
-      q[std::size_t(other)] = double(p.value[other]);
-      const int o = orientation(A, B, q);
-      // For X on AB and Q on the same line {x[other] = const}: the orientation of (A, B, Q)
-      // is sign(dv) * (u_X - u_Q) for axis u, and -sign(du) * (v_X - v_Q) for axis v.
-      return axis == 0 ? o * sign(B[1] - A[1]) : -o * sign(B[0] - A[0]);
-    };
-
-    // The point where the polygon side with support `s` meets the line {x[axis] = c}.
-    Grid_integer previous_line = 0, current_line = 0;
-    previous_points.clear();
-    current_points.clear();
-    auto intersection = [&](const Support& s, int axis, Grid_integer c) -> int {
-      if(s.side >= 0)
-      {
-        const Side_index& index = side_index[std::size_t(s.side)][std::size_t(axis)];
-        const Grid_integer ordinal = (c - index.first) * Grid_integer(index.step);
-        if(index.step == 0 || ordinal < 0 || ordinal >= Grid_integer(index.point.size()))
-          throw Quad_extraction_error("internal error: a grid line misses a crossing of face " + std::to_string(f));
-        return index.point[std::size_t(ordinal)];
-      }
-      // A grid point on a u chord (the v lines cut the strips): made by the strip on the
-      // left of the chord, found again, in increasing v, by the strip on its right.
-      if(s.value == previous_line)
-      {
-        auto it = std::lower_bound(previous_points.begin(), previous_points.end(), std::make_pair(c, -1));
-        if(it == previous_points.end() || it->first != c)
-          throw Quad_extraction_error("internal error: a grid point of face " + std::to_string(f) +
-                                      " is seen from one side of its grid line only");
-        return it->second;
-      }
-      if(s.value != current_line)
-        throw Quad_extraction_error("internal error: a chord of face " + std::to_string(f) + " is out of order");
-      Local_point lp;
-      lp.id = nv + int(G.crossings.size() + G.face_point_face.size());
-      lp.kind = Local_point::grid_point;
-      lp.on[0] = lp.on[1] = true;
-      lp.value[0] = s.value;
-      lp.value[1] = c;
-      lp.approximate = {{double(s.value), double(c)}};
-      G.face_point_face.push_back(int(f));
-      G.face_point_grid.push_back({{s.value, c}});
-      const int index = int(points.size());
-      points.push_back(lp);
-      current_points.emplace_back(c, index);
-      return index;
-    };
-
-    // Splits a convex polygon by {x[axis] = c} into the parts below and above the line.
-    std::vector<int> cls;
-    auto split = [&](const Polygon& poly, int axis, Grid_integer c, Polygon& below, Polygon& above) {
-      below.clear();
-      above.clear();
-      const std::size_t n = poly.size();
-      cls.resize(n);
-      bool negative = false, positive = false;
-      for(std::size_t i = 0; i < n; ++i)
-      {
-        cls[i] = classify(points[std::size_t(poly[i].point)], axis, c);
-        negative |= cls[i] < 0;
-        positive |= cls[i] > 0;
-      }
-      if(!positive)
-      {
-        below = poly;
-        return;
-      }
-      if(!negative)
-      {
-        above = poly;
-        return;
-      }
-      const Support chord{-1, axis, c};
-      for(std::size_t i = 0; i < n; ++i)
-      {
-        const std::size_t j = (i + 1) % n;
-        const int si = cls[i], sj = cls[j];
-        const Entry& entry = poly[i];
-        if(si <= 0) below.push_back({entry.point, (si == 0 && sj > 0) ? chord : entry.support});
-        if(si >= 0) above.push_back({entry.point, (si == 0 && sj < 0) ? chord : entry.support});
-        if(si * sj < 0)
-        {
-          const int x = intersection(entry.support, axis, c);
-          if(si < 0)
-          {
-            below.push_back({x, chord});
-            above.push_back({x, entry.support});
-          }
-          else
-          {
-            above.push_back({x, chord});
-            below.push_back({x, entry.support});
-          }
-        }
-      }
-    };
-
-    // The triangle: corner 2 -> (side 0) -> corner 0 -> (side 1) -> corner 1 -> (side 2).
-    // The crossings become vertices as the grid lines cut the sides.
-    triangle = {{2, Support{0, 0, 0}}, {0, Support{1, 0, 0}}, {1, Support{2, 0, 0}}};
-
-    auto emit_piece = [&](const Polygon& poly) {
-      const int piece = int(G.piece_face.size());
-      G.piece_face.push_back(int(f));
-      for(std::size_t i = 0; i < poly.size(); ++i)
-      {
-        const Local_point& a = points[std::size_t(poly[i].point)];
-        const Local_point& b = points[std::size_t(poly[(i + 1) % poly.size()].point)];
-        const Support& s = poly[i].support;
-        Overlay_side side;
-        side.origin = a.id;
-        side.piece = piece;
-        const int index = int(G.sides.size());
-        if(a.kind == Local_point::corner && G.vertex_piece[std::size_t(a.id)] < 0) G.vertex_piece[std::size_t(a.id)] = piece;
-        if(s.side >= 0)
-        {
-          const int k = s.side;
-          const std::size_t e = std::size_t(mesh.side_edge[f][std::size_t(k)]);
-          if(side_on_grid[std::size_t(k)]) side.flags |= Overlay_side::on_grid_line;
-          if(mesh.is_border_edge(int(e))) side.flags |= Overlay_side::on_border;
-          int position; // of the start point along the side, -1 for its first corner
-          if(a.kind == Local_point::corner && a.index == (k + 2) % 3) position = -1;
-          else if(a.kind == Local_point::side_crossing && a.index == k) position = a.position;
-          else throw Quad_extraction_error("internal error: a piece side of face " + std::to_string(f) + " leaves its edge");
-          const int n = side_count[std::size_t(k)];
-          const int slot = side_canonical[std::size_t(k)] ? position + 1 : n - (position + 1);
-          auto& cell = slot_side[slot_begin(e) + std::size_t(slot)][side_canonical[std::size_t(k)] ? 0 : 1];
-          if(cell >= 0) throw Quad_extraction_error("internal error: two pieces of face " + std::to_string(f) + " share an edge segment");
-          cell = index;
-        }
-        else
-        {
-          side.flags |= Overlay_side::on_grid_line;
-          chords.emplace_back(std::min(a.id, b.id), std::max(a.id, b.id), index);
-        }
-        G.sides.push_back(side);
-      }
-      G.piece_begin.push_back(int(G.sides.size()));
-    };
-    if(uncut)
+  /// Adds `poly` as a piece of face f. A side along a triangle side takes its slot on the
+  /// edge, for the twins across it; a chord waits for its twin in this face.
+  void emit_piece(const Polygon& poly)
+  {
+    const int piece = int(G_.piece_face.size());
+    G_.piece_face.push_back(int(f_));
+    for(std::size_t i = 0; i < poly.size(); ++i)
     {
-      emit_piece(triangle);
-      continue;
+      const Local_point& a = points_[std::size_t(poly[i].point)];
+      const Local_point& b = points_[std::size_t(poly[(i + 1) % poly.size()].point)];
+      const Support& s = poly[i].support;
+      Overlay_side side;
+      side.origin = a.id;
+      side.piece = piece;
+      const int index = int(G_.sides.size());
+      if(a.kind == Local_point::corner && G_.vertex_piece[std::size_t(a.id)] < 0)
+        G_.vertex_piece[std::size_t(a.id)] = piece;
+      if(s.side >= 0) take_slot(a, s.side, index, side);
+      else
+      {
+        side.flags |= Overlay_side::on_grid_line;
+        chords_.emplace_back(std::min(a.id, b.id), std::max(a.id, b.id), index);
+      }
+      G_.sides.push_back(side);
     }
+    G_.piece_begin.push_back(int(G_.sides.size()));
+  }
 
-    // Strips between consecutive u lines, then pieces between consecutive v lines. (The
-    // polygons are assigned into kept vectors, whose storage is reused from face to face.)
-    std::size_t strip_count = 0;
-    auto add_strip = [&](const Polygon& poly, Grid_integer right_line) {
-      if(strips.size() == strip_count) strips.emplace_back();
-      strips[strip_count] = poly;
-      if(strip_right.size() == strip_count) strip_right.emplace_back();
-      strip_right[strip_count++] = right_line;
-    };
+  /// Piece side `index`, from local point `a` along side k of face f: its flags, and the slot
+  /// it holds on the edge, which no other piece on this side of the edge may hold.
+  void take_slot(const Local_point& a, int k, int index, Overlay_side& side)
+  {
+    const std::size_t e = std::size_t(mesh_.side_edge[f_][std::size_t(k)]);
+    if(side_on_grid_[std::size_t(k)]) side.flags |= Overlay_side::on_grid_line;
+    if(mesh_.is_border_edge(int(e))) side.flags |= Overlay_side::on_border;
+    int position; // of the start point along the side, -1 for its first corner
+    if(a.kind == Local_point::corner && a.index == (k + 2) % 3) position = -1;
+    else if(a.kind == Local_point::side_crossing && a.index == k) position = a.position;
+    else throw Quad_extraction_error("internal error: a piece side of face " + std::to_string(f_) + " leaves its edge");
+    const int n = side_count_[std::size_t(k)];
+    const int slot = side_canonical_[std::size_t(k)] ? position + 1 : n - (position + 1);
+    auto& cell = slot_side_[slot_begin(e) + std::size_t(slot)][side_canonical_[std::size_t(k)] ? 0 : 1];
+    if(cell >= 0)
+      throw Quad_extraction_error("internal error: two pieces of face " + std::to_string(f_) +
+                                  " share an edge segment");
+    cell = index;
+  }
+
+  /// Keeps `poly` as the next strip, with the u line on its right. (The polygons are
+  /// assigned into kept vectors, whose storage is reused from face to face.)
+  void add_strip(const Polygon& poly, Grid_integer right_line)
+  {
+    if(strips_.size() == strip_count_) strips_.emplace_back();
+    strips_[strip_count_] = poly;
+    if(strip_right_.size() == strip_count_) strip_right_.emplace_back();
+    strip_right_[strip_count_++] = right_line;
+  }
+
+  /// Splits the triangle of face f by the u lines into strips, from left to right.
+  void cut_into_strips()
+  {
+    const auto& P = layout_.corner_uv[f_];
+    strip_count_ = 0;
+    const double lo = std::min({P[0][0], P[1][0], P[2][0]}), hi = std::max({P[0][0], P[1][0], P[2][0]});
+    rest_ = triangle_;
+    for(double x = std::ceil(lo); x <= hi; ++x)
     {
-      const double lo = std::min({P[0][0], P[1][0], P[2][0]}), hi = std::max({P[0][0], P[1][0], P[2][0]});
-      rest = triangle;
-      for(double x = std::ceil(lo); x <= hi; ++x)
-      {
-        split(rest, 0, Grid_integer(x), left, right);
-        if(!left.empty()) add_strip(left, Grid_integer(x));
-        rest.swap(right);
-        if(rest.empty()) break;
-      }
-      if(!rest.empty()) add_strip(rest, Grid_integer(std::floor(hi)) + 1);
+      split(rest_, 0, Grid_integer(x), left_, right_);
+      if(!left_.empty()) add_strip(left_, Grid_integer(x));
+      rest_.swap(right_);
+      if(rest_.empty()) break;
     }
-    for(std::size_t si = 0; si < strip_count; ++si)
+    if(!rest_.empty()) add_strip(rest_, Grid_integer(std::floor(hi)) + 1);
+  }
+
+  /// Splits every strip by the v lines into pieces, from bottom to top. The grid points on
+  /// the u line between two strips are made by the left one and found by the right one.
+  void cut_strips_into_pieces()
+  {
+    for(std::size_t si = 0; si < strip_count_; ++si)
     {
-      const Polygon& strip = strips[si];
-      previous_line = si > 0 ? strip_right[si - 1] : std::numeric_limits<Grid_integer>::min();
-      current_line = strip_right[si];
-      previous_points.swap(current_points);
-      current_points.clear();
-      double lo = strip.empty() ? 0 : points[std::size_t(strip[0].point)].approximate[1], hi = lo;
+      const Polygon& strip = strips_[si];
+      previous_line_ = si > 0 ? strip_right_[si - 1] : std::numeric_limits<Grid_integer>::min();
+      current_line_ = strip_right_[si];
+      previous_points_.swap(current_points_);
+      current_points_.clear();
+      double lo = strip.empty() ? 0 : points_[std::size_t(strip[0].point)].approximate[1], hi = lo;
       for(const Entry& en : strip)
       {
-        lo = std::min(lo, points[std::size_t(en.point)].approximate[1]);
-        hi = std::max(hi, points[std::size_t(en.point)].approximate[1]);
+        lo = std::min(lo, points_[std::size_t(en.point)].approximate[1]);
+        hi = std::max(hi, points_[std::size_t(en.point)].approximate[1]);
       }
       const double margin = 1e-7 * (1 + std::max(std::abs(lo), std::abs(hi)));
-      strip_rest = strip;
+      strip_rest_ = strip;
       for(double y = std::ceil(lo - margin); y <= hi + margin; ++y)
       {
-        split(strip_rest, 1, Grid_integer(y), left, right);
-        if(!left.empty()) emit_piece(left);
-        strip_rest.swap(right);
-        if(strip_rest.empty()) break;
+        split(strip_rest_, 1, Grid_integer(y), left_, right_);
+        if(!left_.empty()) emit_piece(left_);
+        strip_rest_.swap(right_);
+        if(strip_rest_.empty()) break;
       }
-      if(!strip_rest.empty()) emit_piece(strip_rest);
-    }
-
-    // Chords are shared by two pieces of this face.
-    std::sort(chords.begin(), chords.end());
-    if(chords.size() % 2 != 0) throw Quad_extraction_error("internal error: an unpaired chord in face " + std::to_string(f));
-    for(std::size_t i = 0; i < chords.size(); i += 2)
-    {
-      const auto& a = chords[i];
-      const auto& b = chords[i + 1];
-      if(std::get<0>(a) != std::get<0>(b) || std::get<1>(a) != std::get<1>(b))
-        throw Quad_extraction_error("internal error: an unpaired chord in face " + std::to_string(f));
-      G.sides[std::size_t(std::get<2>(a))].twin = std::get<2>(b);
-      G.sides[std::size_t(std::get<2>(b))].twin = std::get<2>(a);
+      if(!strip_rest_.empty()) emit_piece(strip_rest_);
     }
   }
 
-  // Twins across edges.
-  for(std::size_t e = 0; e < ne; ++e)
+  /// The chords of face f are each shared by two of its pieces: they are each other's twins.
+  void pair_chords()
   {
-    const std::size_t n = G.crossing_begin[e + 1] - G.crossing_begin[e];
-    const bool border = mesh.is_border_edge(int(e));
-    for(std::size_t s = 0; s <= n; ++s)
+    std::sort(chords_.begin(), chords_.end());
+    if(chords_.size() % 2 != 0)
+      throw Quad_extraction_error("internal error: an unpaired chord in face " + std::to_string(f_));
+    for(std::size_t i = 0; i < chords_.size(); i += 2)
     {
-      const auto& pair = slot_side[slot_begin(e) + s];
-      if(pair[0] < 0 || (!border && pair[1] < 0))
-        throw Quad_extraction_error("internal error: a segment of " + mesh.edge_name(e) + " has no piece");
-      if(border) continue;
-      Overlay_side& a = G.sides[std::size_t(pair[0])];
-      Overlay_side& b = G.sides[std::size_t(pair[1])];
-      if(a.origin != G.target(pair[1]) || b.origin != G.target(pair[0]))
-        throw Quad_extraction_error("internal error: the segments of " + mesh.edge_name(e) +
-                                    " do not match between its two sides");
-      a.twin = pair[1];
-      b.twin = pair[0];
+      const auto& a = chords_[i];
+      const auto& b = chords_[i + 1];
+      if(std::get<0>(a) != std::get<0>(b) || std::get<1>(a) != std::get<1>(b))
+        throw Quad_extraction_error("internal error: an unpaired chord in face " + std::to_string(f_));
+      G_.sides[std::size_t(std::get<2>(a))].twin = std::get<2>(b);
+      G_.sides[std::size_t(std::get<2>(b))].twin = std::get<2>(a);
     }
   }
-  return G;
+
+  /// The twins across the edges: the two sides that hold a slot, which must run between the
+  /// same points. Every slot must be held on each side of the edge that has a face.
+  void link_edge_twins()
+  {
+    for(std::size_t e = 0; e < mesh_.number_of_edges(); ++e)
+    {
+      const std::size_t n = G_.crossing_begin[e + 1] - G_.crossing_begin[e];
+      const bool border = mesh_.is_border_edge(int(e));
+      for(std::size_t s = 0; s <= n; ++s)
+      {
+        const auto& pair = slot_side_[slot_begin(e) + s];
+        if(pair[0] < 0 || (!border && pair[1] < 0))
+          throw Quad_extraction_error("internal error: a segment of " + mesh_.edge_name(e) + " has no piece");
+        if(border) continue;
+        Overlay_side& a = G_.sides[std::size_t(pair[0])];
+        Overlay_side& b = G_.sides[std::size_t(pair[1])];
+        if(a.origin != G_.target(pair[1]) || b.origin != G_.target(pair[0]))
+          throw Quad_extraction_error("internal error: the segments of " + mesh_.edge_name(e) +
+                                      " do not match between its two sides");
+        a.twin = pair[1];
+        b.twin = pair[0];
+      }
+    }
+  }
+
+  const Layout_mesh& mesh_;
+  const Consistent_layout& layout_;
+  const int nv_; // the id of the first crossing
+  Grid_overlay G_;
+  std::vector<std::array<int, 2>> slot_side_; // per slot, the piece side on either side of the edge
+  std::vector<Grid_integer> line_values_[2];  // of the edge at hand, per axis
+
+  // The face being cut, reused from face to face.
+  std::size_t f_ = 0;
+  std::vector<Local_point> points_;
+  Polygon triangle_, rest_, left_, right_, strip_rest_;
+  std::vector<Polygon> strips_;
+  std::vector<Grid_integer> strip_right_; // the u line on the right of each strip
+  std::size_t strip_count_ = 0;
+  std::vector<std::tuple<int, int, int>> chords_; // (smaller id, larger id, side)
+  Grid_integer previous_line_ = 0, current_line_ = 0; // the u lines left and right of the strip at hand
+  std::vector<std::pair<Grid_integer, int>> previous_points_, current_points_; // (v, local point) on them
+  std::array<std::array<Side_index, 2>, 3> side_index_;
+  std::array<int, 3> side_count_{}, side_first_point_{};
+  std::array<bool, 3> side_canonical_{}, side_on_grid_{};
+  std::vector<int> cls_; // the classification of a polygon's points by `split()`
+};
+
+/// Cuts every triangle of the seamless layout by the integer grid.
+inline Grid_overlay build_grid_overlay(const Layout_mesh& mesh, const Consistent_layout& layout)
+{
+  return Grid_overlay_builder(mesh, layout)();
 }
 
 } // namespace quad_extraction
