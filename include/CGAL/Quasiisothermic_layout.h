@@ -21,6 +21,7 @@
 // 2. Boundary angles; 3. cones.
 #include <CGAL/Quasiisothermic_layout/Cone.h>
 #include <CGAL/Quasiisothermic_layout/boundary_angles.h>
+#include <CGAL/Quasiisothermic_layout/curvature_line_confidence.h>
 #include <CGAL/Quasiisothermic_layout/curvature_line_singularities.h>
 #include <CGAL/Quasiisothermic_layout/detect_curvature_line_cones.h>
 #include <CGAL/Quasiisothermic_layout/place_cones_at_umbilics.h>

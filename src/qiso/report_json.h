@@ -99,6 +99,13 @@ inline Json curvature_json(const Layout_report& report)
   }
   j["enlarged_neighbourhoods"] = r.enlarged_neighbourhoods;
   j["alpha_from"] = report.alpha_from_edge_tensors ? "normal cycle at edge midpoints" : "vertex directions";
+  const QL::Curvature_line_smoothing_report& field = report.curvature_line_field;
+  Json& directions = j["directions"];
+  directions["defined_vertices"] = field.confidence.defined_vertices;
+  directions["undefined_vertices"] = field.confidence.undefined_vertices;
+  directions["defined_area_fraction"] = field.confidence.defined_area_fraction;
+  directions["continuation_iterations"] = field.iterations;
+  directions["free_boundary"] = report.free_boundary;
   j["mean_edge_length"] = r.mean_edge_length;
   j["seconds"] = r.seconds;
   return j;
@@ -137,8 +144,6 @@ inline Json cone_detection_json(const QL::Cone_detection_report<Mesh::Vertex_ind
   r["moved_to_higher_valence"] = found.moved_to_higher_valence;
   r["removed_to_fit_boundary"] = found.removed;
   r["added_to_fit_boundary"] = found.added;
-  r["relative_anisotropy"] = d.relative_anisotropy;
-  if(!d.note.empty()) r["note"] = d.note;
   r["smoothing_length"] = d.parameters.smoothing_length;
   r["cancellation_radius"] = d.parameters.cancellation_radius;
   r["coarsenings"] = d.coarsenings;
@@ -254,6 +259,7 @@ inline Json modulus_json(const QL::Modulus_statistics& modulus)
   m["boundary_max"] = modulus.boundary_max;
   m["edges"] = modulus.edges;
   m["boundary_edges"] = modulus.boundary_edges;
+  m["left_out_edges"] = modulus.left_out_edges;
   m["against"] = "estimated curvature directions (e:alpha)";
   return m;
 }

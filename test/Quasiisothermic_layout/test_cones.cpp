@@ -13,6 +13,7 @@
 #include <CGAL/Quasiisothermic_layout/Quasiisothermic_parameterization.h>
 #include <CGAL/Quasiisothermic_layout/boundary_angles.h>
 #include <CGAL/Quasiisothermic_layout/curvature_line_angles.h>
+#include <CGAL/Quasiisothermic_layout/curvature_line_confidence.h>
 #include <CGAL/Quasiisothermic_layout/curvature_line_singularities.h>
 #include <CGAL/Quasiisothermic_layout/cut_graph.h>
 #include <CGAL/Quasiisothermic_layout/detect_curvature_line_cones.h>
@@ -51,6 +52,8 @@ namespace {
 
 Kernel::Vector_3 to_cgal(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 Vec3 to_eigen(const Kernel::Point_3& p) { return {p.x(), p.y(), p.z()}; }
+Vec3 to_eigen(const Kernel::Vector_3& v) { return {v.x(), v.y(), v.z()}; }
+Kernel::Point_3 to_cgal_point(const Vec3& p) { return {p.x(), p.y(), p.z()}; }
 
 /// A reference mesh with its curvature maps, as the curvature stage leaves them.
 struct Field_mesh
@@ -486,7 +489,12 @@ TEST(CurvatureLineCones, SameConesUnderNoise)
   // used here): Gaussian noise of 30% of the mean anisotropy on the traceless curvature
   // tensor, the error model of an estimate, whose directions are noise near umbilics; or
   // every direction turned by a uniform random angle up to 45 degrees. The boundary angles
-  // come from the smoothed field, as the layout would take them.
+  // come from the smoothed field, as the layout would take them. With so much noise at every
+  // vertex, no single direction is defined (compute_curvature_line_confidence()); the
+  // detection is asked to take the field as defined everywhere, as a user who knows it is.
+  QL::Curvature_line_singularity_parameters defined_everywhere;
+  defined_everywhere.confidence.undefined_ratio = 0;
+  defined_everywhere.confidence.defined_ratio = 1e-12;
   for(const std::string name : {"paraboloid", "ellipsoid", "roof", "enneper", "torus"})
   {
     const Reference_mesh ref = make_reference_mesh(name, 3000, 0.01); // 1% normal noise
@@ -500,14 +508,15 @@ TEST(CurvatureLineCones, SameConesUnderNoise)
         if(model == 0) add_tensor_noise(m, ref, 0.30, seed);
         else add_angular_noise(m, ref, 45 * pi / 180, seed);
         auto smoothed = m.mesh.add_property_map<vertex_descriptor, Kernel::Vector_3>("v:smoothed_dmax").first;
-        QL::smooth_curvature_line_field(m.mesh, m.kmax, m.kmin, m.dmax, smoothed);
+        QL::smooth_curvature_line_field(m.mesh, m.kmax, m.kmin, m.dmax, smoothed, defined_everywhere);
         QL::compute_curvature_line_angles(m.mesh, smoothed, m.alpha);
         const int required = required_cone_curvature(m);
         int expected_total = 0;
         for(const auto& s : expected) expected_total += s.twice_index;
         EXPECT_EQ(required, expected_total) << what;
         const auto raw = QL::compute_curvature_line_singularities(m.mesh, m.kmax, m.kmin, m.dmax, m.alpha, raw_field());
-        const auto cones = QL::detect_curvature_line_cones(m.mesh, m.kmax, m.kmin, m.dmax, m.alpha, required);
+        const auto cones =
+          QL::detect_curvature_line_cones(m.mesh, m.kmax, m.kmin, m.dmax, m.alpha, required, defined_everywhere);
         EXPECT_EQ(QL::total_curvature_over_pi(cones.cones), required) << what;
         EXPECT_EQ(cones.removed + cones.added, 0) << what;
         expect_cones_at(m, cones.cones, expected, 2 * m.mean_edge_length, what);
@@ -540,6 +549,165 @@ TEST(CurvatureLineCones, SameConesFromTheCurvatureEstimatorWithOnePercentNoise)
       EXPECT_EQ(cones.removed + cones.added, 0) << what;
       expect_cones_at(m, cones.cones, exact_umbilics(ref), 2 * m.mean_edge_length, what);
     }
+}
+
+namespace {
+
+/// The confidence of every vertex of `m`, from its curvature maps.
+std::vector<double> confidence_of(const Field_mesh& m, const QL::Curvature_line_confidence_parameters& settings = {})
+{
+  std::map<vertex_descriptor, double> values;
+  auto map = boost::make_assoc_property_map(values);
+  QL::compute_curvature_line_confidence(m.mesh, m.kmax, m.kmin, m.dmax, map, settings);
+  std::vector<double> out;
+  for(vertex_descriptor v : m.mesh.vertices()) out.push_back(values.at(v));
+  return out;
+}
+
+void estimate_curvature(Field_mesh& m)
+{
+  auto dmin = m.mesh.add_property_map<vertex_descriptor, Kernel::Vector_3>("v:estimated_dmin").first;
+  QL::estimate_principal_curvatures(m.mesh, m.kmax, m.kmin, m.dmax, dmin);
+  m.update_alpha();
+}
+
+double fraction(const std::vector<double>& c, const std::function<bool(std::size_t)>& counted,
+                const std::function<bool(double)>& test)
+{
+  std::size_t n = 0, hit = 0;
+  for(std::size_t v = 0; v < c.size(); ++v)
+    if(counted(v))
+    {
+      ++n;
+      hit += test(c[v]) ? 1 : 0;
+    }
+  return n > 0 ? double(hit) / double(n) : 1.0;
+}
+
+} // namespace
+
+TEST(CurvatureLineConfidence, UmbilicNearUmbilicAndAnisotropicSurfaces)
+{
+  auto all = [](std::size_t) { return true; };
+  auto defined = [](double c) { return c >= 1; };
+  auto undefined = [](double c) { return c <= 0; };
+  for(bool estimated : {false, true})
+    for(double noise : {0.0, 0.01})
+    {
+      if(!estimated && noise > 0) continue;
+      const std::string how = estimated ? " estimated, noise " + std::to_string(noise) : " exact";
+      // Umbilic everywhere: nothing defined, whether the curvatures are exact (no anisotropy
+      // at all) or estimated (anisotropy as large as its error).
+      {
+        Field_mesh m(make_reference_mesh("sphere-cap", 3000, noise));
+        if(estimated) estimate_curvature(m);
+        EXPECT_GE(fraction(confidence_of(m), all, undefined), estimated ? 0.97 : 1.0) << "sphere-cap" << how;
+      }
+      // Nearly umbilic (semi-axes 1.06, 1, 0.95) but not umbilic: defined but near its two
+      // umbilics, which are just inside the boundary.
+      {
+        const Reference_mesh ref = make_reference_mesh("near-sphere", 3000, noise);
+        Field_mesh m(ref);
+        if(estimated) estimate_curvature(m);
+        EXPECT_GE(fraction(confidence_of(m), all, defined), noise > 0 ? 0.9 : 0.97) << "near-sphere" << how;
+      }
+      // Anisotropic: defined but within a few edge lengths of its umbilics.
+      {
+        const Reference_mesh ref = make_reference_mesh("paraboloid", 3000, noise);
+        Field_mesh m(ref);
+        if(estimated) estimate_curvature(m);
+        const std::vector<double> c = confidence_of(m);
+        auto far_from_umbilics = [&](std::size_t v) {
+          for(const Umbilic& u : ref.umbilics)
+            if((ref.points[v] - u.position).norm() < 5 * m.mean_edge_length) return false;
+          return true;
+        };
+        EXPECT_EQ(fraction(c, far_from_umbilics, defined), 1.0) << "paraboloid" << how;
+        EXPECT_LT(fraction(c, all, defined), 1.0) << "paraboloid" << how << ": its umbilics";
+      }
+      // Umbilic in part: the cylinder wall defined, the hemispherical cap not, away from
+      // where they meet.
+      {
+        const Reference_mesh ref = make_reference_mesh("capsule", 3000, noise);
+        Field_mesh m(ref);
+        if(estimated) estimate_curvature(m);
+        const std::vector<double> c = confidence_of(m);
+        const double margin = 4 * m.mean_edge_length;
+        auto on_wall = [&](std::size_t v) { return ref.points[v].z() < -margin; };
+        auto on_cap = [&](std::size_t v) { return ref.points[v].z() > margin; };
+        EXPECT_GE(fraction(c, on_wall, defined), 0.97) << "capsule wall" << how;
+        EXPECT_GE(fraction(c, on_cap, undefined), estimated ? 0.95 : 1.0) << "capsule cap" << how;
+      }
+    }
+}
+
+TEST(CurvatureLineConfidence, InvariantUnderRigidMotionAndScaling)
+{
+  const Reference_mesh ref = make_reference_mesh("capsule", 2000);
+  Field_mesh m(ref);
+  const std::vector<double> before = confidence_of(m);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  const double scale = 3.7;
+  for(vertex_descriptor v : m.mesh.vertices())
+  {
+    m.mesh.point(v) = to_cgal_point(scale * (R * m.point(v)) + Vec3(5, -2, 1));
+    m.kmax[v] /= scale;
+    m.kmin[v] /= scale;
+    m.dmax[v] = to_cgal(R * to_eigen(m.dmax[v]));
+  }
+  const std::vector<double> after = confidence_of(m);
+  for(std::size_t v = 0; v < before.size(); ++v) EXPECT_NEAR(after[v], before[v], 1e-6) << v;
+}
+
+TEST(CurvatureLineField, ContinuesTheWallsParallelsIntoTheCapsulesCap)
+{
+  // The curvature lines of the cylinder wall are its parallels and rulings; on the
+  // hemispherical cap they are not defined. The field continued over the cap from the
+  // parallels turns once around the pole: two lemons (+pi cones) near it.
+  for(double noise : {0.0, 0.01})
+  {
+    const Reference_mesh ref = make_reference_mesh("capsule", 3000, noise);
+    Field_mesh m(ref);
+    estimate_curvature(m);
+    auto line_dmax = m.mesh.add_property_map<vertex_descriptor, Kernel::Vector_3>("v:line_dmax").first;
+    auto confidence = m.mesh.add_property_map<vertex_descriptor, double>("v:field_confidence").first;
+    const QL::Curvature_line_smoothing_report field =
+      QL::continue_curvature_line_field(m.mesh, m.kmax, m.kmin, m.dmax, line_dmax, confidence);
+    EXPECT_GT(field.confidence.undefined_vertices, 0u);
+    QL::compute_curvature_line_angles(m.mesh, line_dmax, m.alpha);
+    const int required = required_cone_curvature(m);
+    EXPECT_EQ(required, 2) << "noise " << noise;
+    const auto cones = QL::detect_curvature_line_cones(m.mesh, m.kmax, m.kmin, m.dmax, m.alpha, required);
+    ASSERT_EQ(cones.cones.size(), 2u) << "noise " << noise;
+    for(const auto& cone : cones.cones)
+    {
+      EXPECT_EQ(cone.curvature_over_pi, 1);
+      EXPECT_LE((m.point(cone.vertex) - Vec3(0, 0, 1)).norm(), 0.25) << "noise " << noise << ": the pole";
+    }
+    // Where the directions are defined, the field is the estimate's.
+    for(vertex_descriptor v : m.mesh.vertices())
+      if(confidence[v] >= 1) EXPECT_EQ(line_dmax[v], m.dmax[v]);
+  }
+}
+
+TEST(CurvatureLineField, SphereCapHasNoSingularity)
+{
+  // Umbilic everywhere: the smoothest line field of the disk, whose boundary angles need no
+  // cone, with exact curvatures (no anisotropy), estimated ones and estimated ones under 1% noise.
+  for(int variant = 0; variant < 3; ++variant)
+  {
+    const Reference_mesh ref = make_reference_mesh("sphere-cap", 3000, variant == 2 ? 0.01 : 0.0);
+    Field_mesh m(ref);
+    if(variant > 0) estimate_curvature(m);
+    auto line_dmax = m.mesh.add_property_map<vertex_descriptor, Kernel::Vector_3>("v:line_dmax").first;
+    auto confidence = m.mesh.add_property_map<vertex_descriptor, double>("v:field_confidence").first;
+    QL::continue_curvature_line_field(m.mesh, m.kmax, m.kmin, m.dmax, line_dmax, confidence);
+    QL::compute_curvature_line_angles(m.mesh, line_dmax, m.alpha);
+    EXPECT_EQ(required_cone_curvature(m), 0) << "variant " << variant;
+    const auto cones = QL::detect_curvature_line_cones(m.mesh, m.kmax, m.kmin, m.dmax, m.alpha, 0);
+    EXPECT_TRUE(cones.cones.empty()) << "variant " << variant;
+    EXPECT_TRUE(cones.field.singularities.empty()) << "variant " << variant;
+  }
 }
 
 TEST(CurvatureLineCones, SameConesAfterReindexing)

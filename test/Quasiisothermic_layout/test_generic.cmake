@@ -1,12 +1,13 @@
 # The genericity test: the whole pipeline on Surface_mesh (two kernels, a user-supplied
 # vertex point map), Polyhedron_3 and, when it is found, OpenMesh; and the library's entry
 # point against qiso on the bundled meshes and, where the shared data set is beside the
-# project, on its real shells.
+# project, on its real shells (and test_s_isothermic's domes on its hemisphere).
 qiso_add_test(test_generic test_generic.cpp)
 get_filename_component(QISO_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
 if(IS_DIRECTORY "${QISO_SHARED_DATA_DIR}")
   target_compile_definitions(test_generic PRIVATE QISO_SHARED_DATA_DIR="${QISO_SHARED_DATA_DIR}")
-  message(STATUS "test_generic: the shared meshes of ${QISO_SHARED_DATA_DIR} are compared too")
+  target_compile_definitions(test_s_isothermic PRIVATE QISO_SHARED_DATA_DIR="${QISO_SHARED_DATA_DIR}")
+  message(STATUS "test_generic, test_s_isothermic: the shared meshes of ${QISO_SHARED_DATA_DIR} are used too")
 endif()
 
 # OpenMesh by its header and its core library. (Debian 12's OpenMeshConfig.cmake points

@@ -508,8 +508,15 @@ TEST_F(Paraboloid_run, ReportAgreesWithTheSurface)
   EXPECT_LE(r.num("conformal.max_angle_error"), 1e-9);
   EXPECT_GE(r.num("conformal.iterations"), 1);
   EXPECT_LT(r.num("modulus.boundary_max"), 1e-9);
-  // Every edge is measured, with the three each vertex inserted at an umbilic adds.
-  EXPECT_EQ(r.num("modulus.edges"), r.num("input.edges") + 3 * r.num("cones.detection.placement.inserted_vertices"));
+  // Every edge has a modulus, with the three each vertex inserted at an umbilic adds; those
+  // around the umbilics, where the directions are not defined, are left out of the statistics.
+  EXPECT_EQ(r.num("modulus.edges") + r.num("modulus.left_out_edges"),
+            r.num("input.edges") + 3 * r.num("cones.detection.placement.inserted_vertices"));
+  EXPECT_GT(r.num("modulus.left_out_edges"), 0);
+  EXPECT_LT(r.num("modulus.left_out_edges"), 0.05 * r.num("modulus.edges"));
+  EXPECT_GT(r.num("curvature.directions.defined_vertices"), 0.95 * r.num("input.vertices"));
+  ASSERT_NE(r.at("curvature.directions.free_boundary"), nullptr);
+  EXPECT_FALSE(r.at("curvature.directions.free_boundary")->boolean);
   EXPECT_EQ(r.num("cones.detection.placement.inserted_vertices"), 2) << "the two lemons inside triangles or on edges";
   EXPECT_EQ(r.num("modulus.boundary_edges"), r.num("input.boundary_edges"));
   EXPECT_LE(r.num("modulus.mean"), r.num("modulus.max"));

@@ -9,6 +9,7 @@
 #include <CGAL/Quasiisothermic_layout/Closeness_energy.h>
 #include <CGAL/Quasiisothermic_layout/Energy_sum.h>
 #include <CGAL/Quasiisothermic_layout/Least_squares_optimizer.h>
+#include <CGAL/Quasiisothermic_layout/Quasiisothermic_mesh_layout.h>
 #include <CGAL/Quasiisothermic_layout/S_isothermic_energies.h>
 #include <CGAL/Quasiisothermic_layout/incircles.h>
 #include <CGAL/Quasiisothermic_layout/optimize_s_isothermic.h>
@@ -19,6 +20,8 @@
 
 #include <CGAL/Eigen_solver_traits.h>
 #include <CGAL/Polyhedron_3.h>
+#include <CGAL/boost/graph/IO/polygon_mesh_io.h>
+#include <CGAL/boost/graph/helpers.h>
 #include <CGAL/boost/graph/Euler_operations.h>
 #include <CGAL/boost/graph/copy_face_graph.h>
 
@@ -26,8 +29,10 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <fstream>
 #include <map>
 #include <numeric>
@@ -971,3 +976,87 @@ TEST(SIsothermicReport, WarnsWhenNoSIsothermicMeshIsFoundNearTheInput)
     EXPECT_NE(w.find("no S-isothermic mesh near the surface"), std::string::npos) << w;
   }
 }
+
+// ---------------------------------------------------------------------------------------
+// Domes: surfaces whose curvature lines are nowhere defined.
+
+namespace {
+
+/// The 95th over the 5th percentile of the lengths of the edges between two inner quads
+/// (quads without a border edge): how even the panels are.
+double inner_quad_edge_length_spread(const Mesh& pm)
+{
+  auto inner_quad = [&](Mesh::Face_index f) {
+    if(f == Mesh::null_face() || pm.degree(f) != 4) return false;
+    for(auto h : CGAL::halfedges_around_face(pm.halfedge(f), pm))
+      if(pm.is_border(pm.opposite(h))) return false;
+    return true;
+  };
+  std::vector<double> lengths;
+  for(auto e : pm.edges())
+  {
+    const auto h = pm.halfedge(e);
+    if(inner_quad(pm.face(h)) && inner_quad(pm.face(pm.opposite(h))))
+      lengths.push_back(std::sqrt(CGAL::squared_distance(pm.point(pm.source(h)), pm.point(pm.target(h)))));
+  }
+  if(lengths.size() < 20) return std::numeric_limits<double>::infinity();
+  std::sort(lengths.begin(), lengths.end());
+  return lengths[lengths.size() * 95 / 100] / lengths[lengths.size() * 5 / 100];
+}
+
+/// The whole pipeline on a dome, and what every dome must give: no cone, nothing folded, a
+/// manifold mesh of mostly quads, S-isothermic and near the input; returns the spread of
+/// its edge lengths.
+double expect_dome_is_one_grid(Mesh& mesh, const std::string& what)
+{
+  QL::Quasiisothermic_mesh_layout<Mesh> layout(mesh);
+  const auto& r = layout.compute();
+  EXPECT_TRUE(r.ran(QL::Pipeline_stage::optimize)) << what;
+  EXPECT_TRUE(r.free_boundary) << what << ": no direction is defined";
+  EXPECT_TRUE(r.cones.empty()) << what;
+  EXPECT_EQ(r.parameterization.flipped_triangles, 0u) << what;
+  EXPECT_FALSE(r.seamless) << what << ": without cones there is no cut";
+  EXPECT_EQ(r.modulus.edges, 0u) << what << ": no modulus where nothing is defined";
+  EXPECT_EQ(r.modulus.left_out_edges, mesh.number_of_edges()) << what;
+  const Mesh& quads = layout.s_isothermic_mesh();
+  EXPECT_TRUE(CGAL::is_valid_polygon_mesh(quads)) << what;
+  EXPECT_GE(double(r.s_isothermic.quads), 0.85 * double(quads.number_of_faces())) << what;
+  EXPECT_LE(std::max({r.s_isothermic.after.planarity.max, r.s_isothermic.after.incircle.max,
+                      r.s_isothermic.after.touch.max}),
+            1e-6)
+    << what;
+  EXPECT_LE(r.s_isothermic.max_displacement, 0.005) << what << ": relative to the diagonal";
+  EXPECT_TRUE(r.warnings.empty()) << what;
+  const double spread = inner_quad_edge_length_spread(quads);
+  std::printf("%s: %zu panels, %zu quads, edge length spread %.2f, movement %.2g%% of the diagonal\n", what.c_str(),
+              std::size_t(quads.number_of_faces()), r.s_isothermic.quads, spread,
+              100 * r.s_isothermic.max_displacement);
+  return spread;
+}
+
+} // namespace
+
+TEST(Domes, SphereCapIsOneGridWithoutCones)
+{
+  // z >= 0.35 of the unit sphere, irregular, about 3000 vertices, clean and with normal noise
+  // of 1% of the mean edge length: every direction is principal, so the layout is a single
+  // conformal grid; the conformal factor of the cap varies by about 1.5.
+  for(double noise : {0.0, 0.01})
+  {
+    Mesh mesh;
+    Reference_surfaces::copy_to_polygon_mesh(Reference_surfaces::make_reference_mesh("sphere-cap", 3000, noise), mesh);
+    EXPECT_LE(expect_dome_is_one_grid(mesh, "sphere cap, noise " + std::to_string(noise)), 2.0);
+  }
+}
+
+#ifdef QISO_SHARED_DATA_DIR
+TEST(Domes, HemisphereOfTheSharedData)
+{
+  // A hemisphere down to its equator, whose geodesic boundary would ask cones of a layout
+  // aligned with any field: with the free boundary it is a round disk.
+  Mesh mesh;
+  const std::string path = std::string(QISO_SHARED_DATA_DIR) + "/hemisphere.obj";
+  if(!CGAL::IO::read_polygon_mesh(path, mesh)) GTEST_SKIP() << "no " << path;
+  EXPECT_LE(expect_dome_is_one_grid(mesh, "hemisphere.obj"), 3.0);
+}
+#endif

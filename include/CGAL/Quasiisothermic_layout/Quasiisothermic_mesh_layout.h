@@ -151,12 +151,6 @@ struct Cone_detection_report
   /// `Quasiisothermic_layout_options::max_cone_detection_coarsenings`).
   std::size_t coarsenings = 0;
   Curvature_line_singularity_parameters parameters; ///< the lengths of the last detection
-  /// \f$\sum|k_{max}-k_{min}| / \sum(|k_{max}|+|k_{min}|)\f$ over the vertices: how well the
-  /// curvature lines are defined at all (below 0.1 the surface is nearly umbilic).
-  double relative_anisotropy = 0;
-  /// When the relative anisotropy is below 0.1: that the cones follow the noise of the
-  /// estimate there (else empty).
-  std::string note;
   /// Gauss-Bonnet of the layout metric with the cones found (paper eq. 5), radians.
   double gauss_bonnet_residual = 0;
   double seconds = 0; ///< the detections and placements, all rounds
@@ -179,6 +173,12 @@ struct Quasiisothermic_layout_report
   bool given_curvatures = false;
   Principal_curvature_report curvature; ///< the estimation
   bool alpha_from_edge_tensors = false; ///< the edge angles come from the normal cycle at edge midpoints
+  /// The curvature line field the layout follows (`continue_curvature_line_field()`): the
+  /// confidence in the estimated directions, and the continuation where they are not defined.
+  Curvature_line_smoothing_report curvature_line_field;
+  /// No vertex has its directions defined (a spherical cap): the boundary alignment is free
+  /// (`set_free_boundary_line_angles()`) and the layout has no cone.
+  bool free_boundary = false;
 
   // layout
   std::size_t split_boundary_slivers = 0; ///< boundary edges split first
@@ -204,8 +204,8 @@ struct Quasiisothermic_layout_report
   S_isothermic_report s_isothermic; ///< the optimisation
   std::size_t incircles = 0;        ///< faces of the result with an incircle
 
-  /// Conditions the results do not show by themselves (a nearly umbilic surface, an
-  /// optimisation that found no S-isothermic mesh near the surface), one sentence each.
+  /// Conditions the results do not show by themselves (an optimisation that found no
+  /// S-isothermic mesh near the surface), one sentence each.
   std::vector<std::string> warnings;
 
   /// The wall-clock time of `stage`.
@@ -239,7 +239,9 @@ struct Quasiisothermic_layout_visitor
 /// `compute()` runs the stages up to `Quasiisothermic_layout_options::last_stage`:
 /// 1. *curvature*: principal curvatures and directions (`estimate_principal_curvatures()`,
 ///    or `Normal_cycle_curvature_estimator` with its edge tensors), and the line angle
-///    \f$\alpha\f$ of every edge (`compute_curvature_line_angles()`, paper eq. 1);
+///    \f$\alpha\f$ of every edge (`compute_curvature_line_angles()`, paper eq. 1), against
+///    the field continued where the directions are not defined
+///    (`continue_curvature_line_field()`; with none defined, `set_free_boundary_line_angles()`);
 /// 2. *layout*: boundary triangles flat across their boundary edge are split
 ///    (`split_boundary_slivers()`); the cones are given, none, or found at the
 ///    singularities of the curvature line field with the total that the boundary angles
@@ -414,7 +416,14 @@ public:
   Vertex_scalar_map kmin() const { return curvature_.kmin; }   ///< minimal principal curvature per vertex
   Vertex_vector_map dmax() const { return curvature_.dmax; }   ///< unit direction of maximal curvature
   Vertex_vector_map dmin() const { return curvature_.dmin; }   ///< unit direction of minimal curvature
-  Edge_scalar_map alpha() const { return curvature_.alpha; }   ///< line angle of every edge (paper eq. 1)
+  /// How well the principal directions are defined at every vertex, in [0, 1]
+  /// (`compute_curvature_line_confidence()`).
+  Vertex_scalar_map confidence() const { return curvature_.confidence; }
+  /// The direction of the curvature line field the layout follows: `dmax` where it is
+  /// defined, continued where it is not (`continue_curvature_line_field()`).
+  Vertex_vector_map line_dmax() const { return curvature_.line_dmax; }
+  /// The line angle of every edge (paper eq. 1) against that field.
+  Edge_scalar_map alpha() const { return curvature_.alpha; }
   /// The cones of the layout (`Quasiisothermic_layout_report::cones`).
   const std::vector<Cone_type>& cones() const { return report_.cones; }
   /// The seamless layout: per non-border halfedge `h` the corner of `target(h)` in `face(h)`,
@@ -434,6 +443,8 @@ private:
     Vertex_scalar_map kmax, kmin;
     Vertex_vector_map dmax, dmin;
     Edge_scalar_map alpha;
+    Vertex_vector_map line_dmax;
+    Vertex_scalar_map confidence;
   };
   struct Layout_maps
   {
@@ -457,13 +468,15 @@ private:
       estimate_curvature(options.curvature);
     }
     check_curvature_is_finite();
+    follow_curvature_line_field(options.cone_detection);
   }
 
   Curvature_maps new_curvature_maps()
   {
-    return Curvature_maps{get(dynamic_vertex_property_t<double>(), tm_), get(dynamic_vertex_property_t<double>(), tm_),
+    return Curvature_maps{get(dynamic_vertex_property_t<double>(), tm_),   get(dynamic_vertex_property_t<double>(), tm_),
                           get(dynamic_vertex_property_t<Vector_3>(), tm_), get(dynamic_vertex_property_t<Vector_3>(), tm_),
-                          get(dynamic_edge_property_t<double>(), tm_)};
+                          get(dynamic_edge_property_t<double>(), tm_),     get(dynamic_vertex_property_t<Vector_3>(), tm_),
+                          get(dynamic_vertex_property_t<double>(), tm_)};
   }
 
   void run_layout_stage(const Options& options)
@@ -488,7 +501,7 @@ private:
     if(report_.seamless)
       report_.log_scale_refit_rms = refit_log_scale(tm_, layout_.uv, layout_.log_scale,
                                                     parameters::vertex_point_map(vpm_).sparse_linear_solver(solver_traits_));
-    report_.modulus = compute_modulus(tm_, curvature_.alpha, layout_.uv, layout_.modulus);
+    report_.modulus = compute_modulus(tm_, curvature_.alpha, layout_.uv, layout_.modulus, directions_defined());
   }
 
   void run_remesh_stage(const Options& options)
@@ -579,6 +592,40 @@ private:
     for(const auto& i : inserted)
       for(halfedge_descriptor h : halfedges_around_target(i.vertex, tm_))
         put(curvature_.alpha, edge(h, tm_), get(from_vertices, edge(h, tm_)));
+    follow_curvature_line_field(field_settings_);
+  }
+
+  // The field the layout follows (continue_curvature_line_field()) with the smoothing of
+  // `settings`: alpha from it on the edges with an end whose directions are not quite
+  // defined; the estimator's alpha on the others.
+  void follow_curvature_line_field(const Curvature_line_singularity_parameters& settings)
+  {
+    field_settings_ = settings;
+    report_.curvature_line_field =
+      continue_curvature_line_field(tm_, curvature_.kmax, curvature_.kmin, curvature_.dmax, curvature_.line_dmax,
+                                    curvature_.confidence, settings, parameters::vertex_point_map(vpm_));
+    report_.free_boundary = false;
+    if(report_.curvature_line_field.confidence.defined_vertices == num_vertices(tm_)) return;
+    auto from_field = get(dynamic_edge_property_t<double>(), tm_);
+    compute_curvature_line_angles(tm_, curvature_.line_dmax, from_field, parameters::vertex_point_map(vpm_));
+    for(edge_descriptor e : edges(tm_))
+      if(edge_confidence(e) < 1) put(curvature_.alpha, e, get(from_field, e));
+    if(report_.curvature_line_field.confidence.defined_vertices == 0)
+      report_.free_boundary = set_free_boundary_line_angles(tm_, curvature_.alpha, parameters::vertex_point_map(vpm_));
+  }
+
+  double edge_confidence(edge_descriptor e) const
+  {
+    const halfedge_descriptor h = halfedge(e, tm_);
+    return std::min(get(curvature_.confidence, source(h, tm_)), get(curvature_.confidence, target(h, tm_)));
+  }
+
+  // The edges whose modulus measures the layout: both ends with their directions defined.
+  Edge_flag_map directions_defined() const
+  {
+    Edge_flag_map defined = get(dynamic_edge_property_t<char>(), tm_);
+    for(edge_descriptor e : edges(tm_)) put(defined, e, char(edge_confidence(e) >= 0.5));
+    return defined;
   }
 
   // ---- layout ---------------------------------------------------------------------------------
@@ -596,17 +643,22 @@ private:
                     std::size_t coarsening)
   {
     const internal::Stopwatch watch;
+    if(coarsening > 0) follow_curvature_line_field(detection);
     auto theta = get(dynamic_vertex_property_t<double>(), tm_);
     const Boundary_angles_summary boundary =
       compute_boundary_angles(tm_, curvature_.alpha, theta, parameters::vertex_point_map(vpm_));
     Cone_detection_report<vertex_descriptor> r;
-    r.detection = detect_curvature_line_cones(tm_, curvature_.kmax, curvature_.kmin, curvature_.dmax, curvature_.alpha,
-                                              boundary.required_cone_curvature_over_pi, detection,
-                                              parameters::vertex_point_map(vpm_));
     r.parameters = detection;
     r.coarsenings = coarsening;
+    // Directions nowhere defined: the free boundary needs no cone, and there is no field
+    // whose singularities they could be.
+    if(report_.free_boundary) r.detection.required_curvature_over_pi = boundary.required_cone_curvature_over_pi;
+    else
+      r.detection = detect_curvature_line_cones(tm_, curvature_.kmax, curvature_.kmin, curvature_.dmax, curvature_.alpha,
+                                                boundary.required_cone_curvature_over_pi, detection,
+                                                parameters::vertex_point_map(vpm_));
     report_.cones = r.detection.cones;
-    if(options.cone_placement == Cone_placement::umbilic)
+    if(options.cone_placement == Cone_placement::umbilic && !report_.free_boundary)
     {
       r.placed_at_umbilics = true;
       r.placement = place_cones_at_umbilics(tm_, report_.cones, r.detection.umbilics, options.umbilic_placement,
@@ -618,16 +670,6 @@ private:
     const double pi = internal::pi;
     r.gauss_bonnet_residual = total_curvature_over_pi(report_.cones) * pi + boundary.boundary_curvature -
                               2 * pi * boundary.euler_characteristic;
-    double anisotropy = 0, magnitude = 0;
-    for(vertex_descriptor v : vertices(tm_))
-    {
-      anisotropy += std::abs(get(curvature_.kmax, v) - get(curvature_.kmin, v));
-      magnitude += std::abs(get(curvature_.kmax, v)) + std::abs(get(curvature_.kmin, v));
-    }
-    r.relative_anisotropy = magnitude > 0 ? anisotropy / magnitude : 0;
-    if(r.relative_anisotropy < 0.1)
-      r.note = "the surface is nearly umbilic: its curvature lines are ill-defined and the cones follow the noise of "
-               "the estimate";
     r.seconds = watch.seconds() + (report_.cone_detection ? report_.cone_detection->seconds : 0.0);
     report_.cone_detection = std::move(r);
   }
@@ -721,6 +763,7 @@ private:
   bool given_curvatures_ = false;
   Report report_;
   Curvature_maps curvature_;
+  Curvature_line_singularity_parameters field_settings_; // of the field the layout follows
   Layout_maps layout_;
   PolygonMesh quads_, s_isothermic_;
   std::vector<Incircle> incircles_;

@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -161,6 +162,97 @@ Boundary_angles_summary compute_boundary_angles(const TriangleMesh& tm, EdgeAngl
   s.euler_characteristic = int((long long)num_vertices(tm) - (long long)num_edges(tm) + (long long)num_faces(tm));
   s.required_cone_curvature_over_pi = 2 * s.euler_characteristic - s.boundary_curvature_over_pi;
   return s;
+}
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
+/// Sets the line angles \f$\alpha\f$ of the boundary edges of a disk whose principal
+/// directions are nowhere defined (a spherical cap: every direction is principal), so that
+/// the layout needs no cone: the boundary alignment is then free, and the boundary angles
+/// take the surface's angle sums less the total Gaussian curvature of the interior, spread
+/// over the boundary vertices in proportion to their share of its length. The layout is
+/// then the conformal map that carries all the curvature to the boundary evenly (a
+/// hemisphere becomes a round disk), its grid turned to agree best, on doubled angles
+/// weighted by edge length, with the angles `alpha` had.
+///
+/// In the pipeline (`Quasiisothermic_mesh_layout`): when no vertex has its directions
+/// defined (`compute_curvature_line_confidence()`); the cones are then none.
+///
+/// \tparam TriangleMesh a model of `FaceListGraph` and `HalfedgeListGraph`, oriented
+/// \tparam EdgeAngleMap a read-write property map from edges to `double`; only boundary
+///         edges are written
+/// \tparam NamedParameters optional `vertex_point_map`
+///
+/// \returns false, with `alpha` unchanged, when the mesh is not a disk (one boundary loop) or
+///          the curvature is too large for the boundary to take it (a change of more than
+///          \f$\pi/2\f$ of an angle)
+template <class TriangleMesh, class EdgeAngleMap, class NamedParameters = parameters::Default_named_parameters>
+bool set_free_boundary_line_angles(const TriangleMesh& tm, EdgeAngleMap alpha,
+                                   const NamedParameters& np = parameters::default_values())
+{
+  using parameters::choose_parameter;
+  using parameters::get_parameter;
+  using halfedge_descriptor = typename boost::graph_traits<TriangleMesh>::halfedge_descriptor;
+  const auto vpm = choose_parameter(get_parameter(np, internal_np::vertex_point), get_const_property_map(vertex_point, tm));
+  const double pi = internal::pi;
+
+  // The loop, walked with the surface on the left: along the border halfedges backwards;
+  // the vertex between loop[k] (in) and loop[k + 1] (out) is source(loop[k]).
+  std::vector<halfedge_descriptor> loop;
+  std::size_t border_halfedges = 0;
+  for(halfedge_descriptor h : halfedges(tm))
+    if(is_border(h, tm))
+    {
+      ++border_halfedges;
+      if(loop.empty())
+        for(halfedge_descriptor g = h;;)
+        {
+          loop.push_back(g);
+          g = prev(g, tm);
+          if(g == h) break;
+        }
+    }
+  const long long chi = (long long)num_vertices(tm) - (long long)num_edges(tm) + (long long)num_faces(tm);
+  if(loop.empty() || loop.size() != border_halfedges || chi != 1) return false;
+
+  const std::size_t n = loop.size();
+  auto length = [&](halfedge_descriptor h) {
+    const auto& a = get(vpm, source(h, tm));
+    const auto& b = get(vpm, target(h, tm));
+    return std::hypot(CGAL::to_double(a.x()) - CGAL::to_double(b.x()), CGAL::to_double(a.y()) - CGAL::to_double(b.y()),
+                      CGAL::to_double(a.z()) - CGAL::to_double(b.z()));
+  };
+  std::vector<double> edge_length(n), surface(n);
+  double total_length = 0, boundary_turn = 0;
+  for(std::size_t k = 0; k < n; ++k)
+  {
+    edge_length[k] = length(loop[k]);
+    total_length += edge_length[k];
+    surface[k] = internal::surface_angle_sum(source(loop[k], tm), tm, vpm);
+    boundary_turn += pi - surface[k];
+  }
+  if(!(total_length > 0)) return false;
+  const double interior_curvature = 2 * pi - boundary_turn;
+
+  std::vector<double> free_alpha(n, 0.0);
+  for(std::size_t k = 0; k < n; ++k)
+  {
+    const double share = 0.5 * (edge_length[k] + edge_length[(k + 1) % n]) / total_length;
+    const double theta = surface[k] - share * interior_curvature;
+    if(!(std::abs(theta - surface[k]) < pi / 2) || !(theta > 0)) return false;
+    if(k + 1 < n) free_alpha[k + 1] = free_alpha[k] + theta - pi;
+  }
+  std::complex<double> agreement = 0;
+  for(std::size_t k = 0; k < n; ++k)
+    agreement += edge_length[k] * std::polar(1.0, 2 * (get(alpha, edge(loop[k], tm)) - free_alpha[k]));
+  const double turn = 0.5 * std::arg(agreement);
+  for(std::size_t k = 0; k < n; ++k)
+  {
+    double a = std::remainder(free_alpha[k] + turn, pi); // in [-pi/2, pi/2]
+    if(a <= -pi / 2) a += pi;
+    put(alpha, edge(loop[k], tm), a);
+  }
+  return true;
 }
 
 /// \ingroup PkgQuasiisothermicLayoutRef

@@ -4,6 +4,7 @@
 #ifndef CGAL_QUASIISOTHERMIC_LAYOUT_CURVATURE_LINE_SINGULARITIES_H
 #define CGAL_QUASIISOTHERMIC_LAYOUT_CURVATURE_LINE_SINGULARITIES_H
 
+#include <CGAL/Quasiisothermic_layout/curvature_line_confidence.h>
 #include <CGAL/Quasiisothermic_layout/internal/Indexed_triangle_mesh.h>
 #include <CGAL/Quasiisothermic_layout/internal/line_field_connection.h>
 
@@ -11,6 +12,7 @@
 #include <CGAL/boost/graph/named_params_helper.h>
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 
 #include <boost/graph/graph_traits.hpp>
 #include <boost/property_map/property_map.hpp>
@@ -40,13 +42,23 @@ struct Curvature_line_singularity_parameters
   /// taken (0: none). The traceless part of the shape operator, a complex number per face
   /// whose argument is twice the angle of the maximal curvature line and whose modulus is
   /// \f$(k_{max}-k_{min})/2\f$, is replaced by the minimiser of
-  /// \f$\sum_e w_e |z_g - r_e z_f|^2 + \ell^{-2}\sum_f A_f |z_f - q_f|^2\f$: the Dirichlet
-  /// energy of the discrete Levi-Civita connection (Kn&ouml;ppel, Crane, Pinkall,
-  /// Schr&ouml;der 2013, "Globally optimal direction fields") plus fidelity to the estimate
-  /// \f$q\f$. The fidelity is weighted by \f$|k_{max}-k_{min}|\f$ through the modulus of
-  /// \f$q\f$, so near umbilics, where the estimated directions are noise, the field is
-  /// interpolated from around them.
+  /// \f$\sum_e w_e |z_g - r_e z_f|^2 + \ell^{-2}\sum_f A_f \big(c_f |z_f - q_f/\bar q|^2 +
+  /// \epsilon (1 - c_f) |z_f - s_f|^2\big)\f$: the Dirichlet energy of the discrete
+  /// Levi-Civita connection (Kn&ouml;ppel, Crane, Pinkall, Schr&ouml;der 2013, "Globally optimal
+  /// direction fields") plus fidelity to the estimate \f$q\f$ (over its mean modulus
+  /// \f$\bar q\f$) where its directions are defined, by the confidence \f$c_f\f$ of the
+  /// face's corners (`compute_curvature_line_confidence()`). Where they are not, the field
+  /// continues the defined one smoothly, and far from any defined part it follows, with the
+  /// small weight \f$\epsilon\f$ (`undefined_field_weight`), the smoothest line field of the
+  /// mesh \f$s\f$: on a sphere cap, a field without singularity. The modulus of \f$q\f$
+  /// weights the fidelity too, so near umbilics the field is interpolated from around them.
   double smoothing_length = 2.0;
+  /// How the confidence in the estimated directions is measured.
+  Curvature_line_confidence_parameters confidence;
+  /// The weight \f$\epsilon\f$ of the smoothest field where the directions are not
+  /// defined, relative to the fidelity where they are: small, so that the field there
+  /// continues the defined one over many edge lengths (about \f$\ell/\sqrt{\epsilon}\f$).
+  double undefined_field_weight = 1e-3;
   /// Singularities of opposite signs closer than this (along edges) cancel; a cluster of
   /// singularities closer than this to each other keeps only its net index.
   double cancellation_radius = 3.0;
@@ -101,29 +113,6 @@ struct Curvature_line_field_singularities
 
 namespace internal {
 
-/// The estimated curvature at the vertices, as the line field needs it: the direction of
-/// maximal curvature and half the difference of the principal curvatures, per vertex of an
-/// indexed triangle mesh.
-struct Vertex_curvature_samples
-{
-  std::vector<Eigen::Vector3d> direction;
-  std::vector<double> half_difference;
-
-  template <class VertexDescriptor, class VertexCurvatureMap, class VertexDirectionMap>
-  Vertex_curvature_samples(const std::vector<VertexDescriptor>& vertex_handles, VertexCurvatureMap kmax,
-                           VertexCurvatureMap kmin, VertexDirectionMap dmax)
-    : direction(vertex_handles.size()), half_difference(vertex_handles.size())
-  {
-    for(std::size_t v = 0; v < vertex_handles.size(); ++v)
-    {
-      const auto& d = get(dmax, vertex_handles[v]);
-      direction[v] = Eigen::Vector3d(CGAL::to_double(d.x()), CGAL::to_double(d.y()), CGAL::to_double(d.z()));
-      half_difference[v] =
-        0.5 * std::abs(CGAL::to_double(get(kmax, vertex_handles[v])) - CGAL::to_double(get(kmin, vertex_handles[v])));
-    }
-  }
-};
-
 /// The traceless part of the shape operator per face, as a complex number in the face's
 /// frame: argument twice the angle of dmax, modulus (kmax - kmin)/2, averaged over the
 /// three corners.
@@ -174,21 +163,23 @@ std::array<double, 2> chunked_sums(std::size_t n, const Body& body)
   return total;
 }
 
-/// Minimises the connection Dirichlet energy plus area-weighted fidelity to q (see
-/// Curvature_line_singularity_parameters::smoothing_length): the Hermitian system
+/// Minimises the connection Dirichlet energy plus the fidelity
+/// \f$\ell^{-2}\sum_f A_f w_f |z_f - t_f|^2\f$ to the targets `target` with the weights `weight`
+/// (see Curvature_line_singularity_parameters::smoothing_length): the Hermitian system
 /// \f$(D - W) z = b\f$ with one row per face and at most three neighbours per row, solved by
-/// conjugate gradients with the diagonal as preconditioner. The rows are kept as fixed-size
-/// arrays rather than a sparse matrix: no assembly, and a product that reads each face once.
-/// Stops when \f$\|b - Az\| \le\f$ `tolerance` \f$\|b\|\f$.
-inline std::vector<std::complex<double>> smooth_line_field(const Face_connection& c,
-                                                           const std::vector<std::complex<double>>& q, double length,
-                                                           double tolerance, std::size_t max_iterations,
+/// conjugate gradients from `start` with the diagonal as preconditioner. The rows are kept
+/// as fixed-size arrays rather than a sparse matrix: no assembly, and a product that reads
+/// each face once. Stops when \f$\|b - Az\| \le\f$ `tolerance` \f$\|b\|\f$.
+inline std::vector<std::complex<double>> smooth_line_field(const Face_connection& c, const std::vector<double>& weight,
+                                                           const std::vector<std::complex<double>>& target,
+                                                           const std::vector<std::complex<double>>& start,
+                                                           double length, double tolerance, std::size_t max_iterations,
                                                            std::size_t& iterations, double& residual)
 {
   using Complex = std::complex<double>;
   iterations = 0;
   residual = 0;
-  if(!(length > 0)) return q;
+  if(!(length > 0)) return target;
   const Indexed_triangle_mesh& mesh = c.mesh;
   const std::size_t nf = mesh.number_of_faces();
   const double fidelity = 1.0 / (length * length);
@@ -197,7 +188,7 @@ inline std::vector<std::complex<double>> smooth_line_field(const Face_connection
   std::vector<double> diagonal(nf, 0.0);
   std::vector<int> neighbour(3 * nf, -1);
   std::vector<Complex> coefficient(3 * nf, Complex(0, 0));
-  for(std::size_t f = 0; f < nf; ++f) diagonal[f] = fidelity * c.face_area[f];
+  for(std::size_t f = 0; f < nf; ++f) diagonal[f] = fidelity * c.face_area[f] * weight[f];
   for(std::size_t e = 0; e < mesh.number_of_edges(); ++e)
   {
     if(mesh.is_border_edge(int(e)) || !(c.edge_dual_length[e] > 0)) continue;
@@ -222,10 +213,11 @@ inline std::vector<std::complex<double>> smooth_line_field(const Face_connection
   auto re_dot = [](const Complex& x, const Complex& y) { return x.real() * y.real() + x.imag() * y.imag(); };
 
   // The iteration in three fused passes over the faces; s = D^-1 r is never stored.
-  std::vector<Complex> z = q, r(nf), p(nf), Ap(nf);
+  std::vector<Complex> z = start, r(nf), p(nf), Ap(nf);
   std::array<double, 2> sums = chunked_sums(nf, [&](std::size_t f, std::array<double, 2>& sum) {
-    r[f] = fidelity * c.face_area[f] * q[f] - row_product(z, f);
-    sum[0] += std::norm(fidelity * c.face_area[f] * q[f]);
+    const Complex b = fidelity * c.face_area[f] * weight[f] * target[f];
+    r[f] = b - row_product(z, f);
+    sum[0] += std::norm(b);
     sum[1] += std::norm(r[f]);
   });
   const double b_norm2 = sums[0];
@@ -266,6 +258,95 @@ inline std::vector<std::complex<double>> smooth_line_field(const Face_connection
   return z;
 }
 
+/// The smoothest line field of the mesh, of unit modulus per face (zero where it vanishes):
+/// the eigenvector of the smallest eigenvalue of the connection Laplacian, by inverse
+/// iteration with a shift of one over the square of a tenth of the mesh's size. It starts
+/// from the mesh's axis of largest extent projected onto every face, which on a dome or a
+/// cap has no singularity, so that the few iterations needed keep none either.
+inline std::vector<std::complex<double>> smoothest_line_field(const Face_connection& c, double tolerance,
+                                                              std::size_t max_iterations)
+{
+  using Complex = std::complex<double>;
+  const Indexed_triangle_mesh& mesh = c.mesh;
+  const std::size_t nf = mesh.number_of_faces();
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for(const Eigen::Vector3d& p : mesh.points) centroid += p;
+  centroid /= double(std::max<std::size_t>(1, mesh.points.size()));
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for(const Eigen::Vector3d& p : mesh.points) covariance += (p - centroid) * (p - centroid).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> axes(covariance);
+  const Eigen::Vector3d axis = axes.eigenvectors().col(2);
+  std::vector<Complex> z(nf);
+  double area = 0;
+  for(std::size_t f = 0; f < nf; ++f)
+  {
+    const Eigen::Vector3d& n = c.face_normal[f];
+    const Eigen::Vector3d d = axis - axis.dot(n) * n;
+    z[f] = d.squaredNorm() > 0 ? std::polar(d.squaredNorm(), 2 * c.frame_angle(int(f), d)) : Complex(0, 0);
+    area += c.face_area[f];
+  }
+  const double length = std::max(0.1 * std::sqrt(area), 2 * mesh.mean_edge_length);
+  const std::vector<double> weight(nf, 1.0);
+  for(int step = 0; step < 8; ++step)
+  {
+    std::size_t iterations = 0;
+    double residual = 0;
+    z = smooth_line_field(c, weight, z, z, length, tolerance, max_iterations, iterations, residual);
+    double norm = 0;
+    for(std::size_t f = 0; f < nf; ++f) norm += c.face_area[f] * std::norm(z[f]);
+    if(!(norm > 0)) break;
+    const double scale = std::sqrt(area / norm);
+    for(Complex& x : z) x *= scale;
+  }
+  for(Complex& x : z) x = std::abs(x) > 0 ? x / std::abs(x) : Complex(0, 0);
+  return z;
+}
+
+/// The curvature line field per face (see Curvature_line_singularity_parameters): the
+/// estimate `samples` where the vertex `confidence` says its directions are defined,
+/// continued where they are not.
+inline std::vector<std::complex<double>> continued_line_field(const Face_connection& c,
+                                                              const Vertex_curvature_samples& samples,
+                                                              const std::vector<double>& confidence,
+                                                              const Curvature_line_singularity_parameters& settings,
+                                                              std::size_t& iterations, double& residual)
+{
+  using Complex = std::complex<double>;
+  const Indexed_triangle_mesh& mesh = c.mesh;
+  const std::size_t nf = mesh.number_of_faces();
+  const std::vector<Complex> q = face_traceless_curvature(c, samples);
+  iterations = 0;
+  residual = 0;
+  if(!(settings.smoothing_length > 0)) return q;
+  std::vector<double> face_confidence(nf, 0.0);
+  double defined_area = 0, undefined_area = 0, defined_modulus = 0;
+  for(std::size_t f = 0; f < nf; ++f)
+  {
+    for(int v : mesh.corner_vertex[f]) face_confidence[f] += confidence[std::size_t(v)] / 3;
+    defined_area += face_confidence[f] * c.face_area[f];
+    undefined_area += (1 - face_confidence[f]) * c.face_area[f];
+    defined_modulus += face_confidence[f] * c.face_area[f] * std::abs(q[f]);
+  }
+  const double mean_modulus = defined_area > 0 && defined_modulus > 0 ? defined_modulus / defined_area : 1.0;
+  const double epsilon = settings.undefined_field_weight;
+  // The smoothest field matters only where large parts are undefined; around an umbilic
+  // the continuation alone fills the gap.
+  std::vector<Complex> smoothest;
+  if(epsilon > 0 && undefined_area > 0.01 * (defined_area + undefined_area))
+    smoothest = smoothest_line_field(c, settings.solver_tolerance, settings.max_solver_iterations);
+  std::vector<double> weight(nf);
+  std::vector<Complex> target(nf);
+  for(std::size_t f = 0; f < nf; ++f)
+  {
+    const double defined = face_confidence[f], undefined = smoothest.empty() ? 0.0 : epsilon * (1 - defined);
+    weight[f] = defined + undefined;
+    const Complex sum = defined * q[f] / mean_modulus + (smoothest.empty() ? Complex(0, 0) : undefined * smoothest[f]);
+    target[f] = weight[f] > 0 ? sum / weight[f] : Complex(0, 0);
+  }
+  return smooth_line_field(c, weight, target, target, settings.smoothing_length * mesh.mean_edge_length,
+                           settings.solver_tolerance, settings.max_solver_iterations, iterations, residual);
+}
+
 /// The values of an edge property map, by the edge ids of an indexed triangle mesh.
 template <class EdgeDescriptor, class EdgeValueMap>
 std::vector<double> edge_values(const std::vector<EdgeDescriptor>& edge_handles, EdgeValueMap values)
@@ -294,9 +375,8 @@ inline Singularity_analysis analyse_singularities(const Face_connection& c, cons
 {
   const Indexed_triangle_mesh& mesh = c.mesh;
   Singularity_analysis a;
-  const std::vector<std::complex<double>> z =
-    smooth_line_field(c, face_traceless_curvature(c, samples), settings.smoothing_length * mesh.mean_edge_length,
-                      settings.solver_tolerance, settings.max_solver_iterations, a.iterations, a.residual);
+  const std::vector<std::complex<double>> z = continued_line_field(
+    c, samples, curvature_line_confidence(mesh, samples, settings.confidence), settings, a.iterations, a.residual);
   std::vector<double> psi(z.size());
   for(std::size_t f = 0; f < z.size(); ++f) psi[f] = std::arg(z[f]);
   a.twice_index = vertex_twice_indices(c, psi, edge_alpha, &a.index_rounding);
@@ -345,15 +425,42 @@ Curvature_line_field_singularities<VertexDescriptor> to_singularities(const Inde
   return s;
 }
 
+/// The doubled angle, in the tangent frame (`b1`, `b2`) of vertex v, of the mean of the
+/// field `z` over the faces of v, on doubled angles weighted by area and modulus.
+inline std::complex<double> vertex_line_field(const Face_connection& c, const std::vector<std::complex<double>>& z,
+                                              std::size_t v, const Eigen::Vector3d& b1, const Eigen::Vector3d& b2)
+{
+  const Indexed_triangle_mesh& mesh = c.mesh;
+  std::complex<double> sum = 0;
+  for(int j = mesh.star_offsets[v]; j < mesh.star_offsets[v + 1]; ++j)
+  {
+    if(mesh.star_corners[std::size_t(j)] < 0) continue;
+    const std::size_t f = std::size_t(mesh.star_corners[std::size_t(j)] / 3);
+    const double a = 0.5 * std::arg(z[f]);
+    const Eigen::Vector3d d = std::cos(a) * c.face_e1[f] + std::sin(a) * c.face_e2[f];
+    sum += c.face_area[f] * std::abs(z[f]) * std::polar(1.0, 2 * std::atan2(d.dot(b2), d.dot(b1)));
+  }
+  return sum;
+}
+
+/// The unit direction of doubled angle `doubled` in the frame (`b1`, `b2`).
+inline Eigen::Vector3d frame_direction(const std::complex<double>& doubled, const Eigen::Vector3d& b1,
+                                       const Eigen::Vector3d& b2)
+{
+  const double a = 0.5 * std::arg(doubled);
+  return std::cos(a) * b1 + std::sin(a) * b2;
+}
+
 } // namespace internal
 
 /// \ingroup PkgQuasiisothermicLayoutRef
 ///
-/// What `smooth_curvature_line_field()` did.
+/// What `smooth_curvature_line_field()` and `continue_curvature_line_field()` did.
 struct Curvature_line_smoothing_report
 {
   std::size_t iterations = 0; ///< conjugate gradient iterations
   double residual = 0;        ///< relative residual reached
+  Curvature_line_confidence_report confidence; ///< how well the estimated directions are defined
 };
 
 /// \ingroup PkgQuasiisothermicLayoutRef
@@ -363,51 +470,115 @@ struct Curvature_line_smoothing_report
 /// the unit direction in the vertex's tangent plane (normal: the area-weighted normal of its
 /// faces) of the mean, on doubled angles weighted by area and anisotropy, of the smoothed
 /// field of its faces. Edge angles computed from it (`compute_curvature_line_angles()`) are
-/// far less noisy near umbilics, and so are the boundary angles of the layout.
+/// far less noisy near umbilics.
 ///
 /// \tparam VertexOutputDirectionMap a writable property map from vertices to a 3D vector
 ///         type constructible from three `double`
 /// \param tm the mesh
-/// \param kmax, kmin principal curvatures (only \f$|k_{max}-k_{min}|\f$ is used)
+/// \param kmax, kmin principal curvatures
 /// \param dmax unit directions of maximal curvature
 /// \param smoothed_dmax receives the smoothed directions
-/// \param smoothing_length in mean edge lengths
+/// \param settings the smoothing and the confidence, as for the singularity detection
 /// \param np optional `vertex_point_map`
 template <class TriangleMesh, class VertexCurvatureMap, class VertexDirectionMap, class VertexOutputDirectionMap,
           class NamedParameters = parameters::Default_named_parameters>
 Curvature_line_smoothing_report
 smooth_curvature_line_field(const TriangleMesh& tm, VertexCurvatureMap kmax, VertexCurvatureMap kmin,
                             VertexDirectionMap dmax, VertexOutputDirectionMap smoothed_dmax,
-                            double smoothing_length = Curvature_line_singularity_parameters().smoothing_length,
+                            const Curvature_line_singularity_parameters& settings = {},
                             const NamedParameters& np = parameters::default_values())
 {
   using Vector = typename boost::property_traits<VertexOutputDirectionMap>::value_type;
   const internal::Indexed_triangle_mesh mesh = internal::make_indexed_triangle_mesh(tm, np);
   const internal::Indexed_triangle_mesh_descriptors<TriangleMesh> handles(tm, mesh, np);
   const internal::Face_connection c(mesh);
-  const Curvature_line_singularity_parameters defaults;
+  internal::check_confidence_parameters(settings.confidence);
+  const internal::Vertex_curvature_samples samples(handles.vertex_handles, kmax, kmin, dmax);
+  const std::vector<double> confidence = internal::curvature_line_confidence(mesh, samples, settings.confidence);
   Curvature_line_smoothing_report report;
-  const std::vector<std::complex<double>> z = internal::smooth_line_field(
-    c, internal::face_traceless_curvature(c, internal::Vertex_curvature_samples(handles.vertex_handles, kmax, kmin, dmax)),
-    smoothing_length * mesh.mean_edge_length, defaults.solver_tolerance, defaults.max_solver_iterations,
-    report.iterations, report.residual);
+  report.confidence = internal::confidence_report(mesh, confidence);
+  const std::vector<std::complex<double>> z =
+    internal::continued_line_field(c, samples, confidence, settings, report.iterations, report.residual);
   for(std::size_t v = 0; v < mesh.number_of_vertices(); ++v)
   {
     const Eigen::Vector3d n = mesh.vertex_normal(int(v));
     if(!(n.squaredNorm() > 0)) continue;
     const Eigen::Vector3d b1 = n.unitOrthogonal(), b2 = n.cross(b1);
-    std::complex<double> sum = 0;
-    for(int j = mesh.star_offsets[v]; j < mesh.star_offsets[v + 1]; ++j)
-    {
-      if(mesh.star_corners[std::size_t(j)] < 0) continue;
-      const std::size_t f = std::size_t(mesh.star_corners[std::size_t(j)] / 3);
-      const double a = 0.5 * std::arg(z[f]);
-      const Eigen::Vector3d d = std::cos(a) * c.face_e1[f] + std::sin(a) * c.face_e2[f];
-      sum += c.face_area[f] * std::abs(z[f]) * std::polar(1.0, 2 * std::atan2(d.dot(b2), d.dot(b1)));
-    }
-    const double a = 0.5 * std::arg(sum);
-    const Eigen::Vector3d d = std::cos(a) * b1 + std::sin(a) * b2;
+    const Eigen::Vector3d d = internal::frame_direction(internal::vertex_line_field(c, z, v, b1, b2), b1, b2);
     put(smoothed_dmax, handles.vertex_handles[v], Vector(d.x(), d.y(), d.z()));
+  }
+  return report;
+}
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
+/// The curvature line field that the layout follows, per vertex: the estimated direction
+/// `dmax` where it is defined (confidence 1, `compute_curvature_line_confidence()`), the
+/// direction of the field of the singularity detection where it is not (confidence 0: a
+/// sphere, a plane, the neighbourhood of an umbilic), and in between their mean on doubled
+/// angles, weighted by the confidence. Where nothing is defined the field is the
+/// smoothest line field of the mesh, which on a disk like a spherical cap has no
+/// singularity; where a defined part surrounds an undefined one, it continues the defined
+/// field smoothly (see `Curvature_line_singularity_parameters::smoothing_length`). Edge
+/// angles computed from it (`compute_curvature_line_angles()`) give boundary angles that
+/// follow the field, not the noise of the estimate; the cones of
+/// `detect_curvature_line_cones()` with the same `settings` are the singularities of the
+/// same field.
+///
+/// In the pipeline (`Quasiisothermic_mesh_layout`): after the curvature estimate, and
+/// again with the coarser settings of a repeated cone detection; its edge angles are the
+/// \f$\alpha\f$ of the layout and of the modulus.
+///
+/// \tparam VertexOutputDirectionMap a writable property map from vertices to a 3D vector
+///         type constructible from three `double`
+/// \tparam VertexConfidenceMap a writable property map from vertices to `double`
+/// \param tm the mesh
+/// \param kmax, kmin principal curvatures
+/// \param dmax unit directions of maximal curvature
+/// \param line_dmax receives the directions of the field
+/// \param confidence receives the confidence of every vertex
+/// \param settings the field's smoothing and confidence, as for the cone detection
+/// \param np optional `vertex_point_map`
+template <class TriangleMesh, class VertexCurvatureMap, class VertexDirectionMap, class VertexOutputDirectionMap,
+          class VertexConfidenceMap, class NamedParameters = parameters::Default_named_parameters>
+Curvature_line_smoothing_report
+continue_curvature_line_field(const TriangleMesh& tm, VertexCurvatureMap kmax, VertexCurvatureMap kmin,
+                              VertexDirectionMap dmax, VertexOutputDirectionMap line_dmax,
+                              VertexConfidenceMap confidence,
+                              const Curvature_line_singularity_parameters& settings = {},
+                              const NamedParameters& np = parameters::default_values())
+{
+  using Vector = typename boost::property_traits<VertexOutputDirectionMap>::value_type;
+  internal::check_confidence_parameters(settings.confidence);
+  const internal::Indexed_triangle_mesh mesh = internal::make_indexed_triangle_mesh(tm, np);
+  const internal::Indexed_triangle_mesh_descriptors<TriangleMesh> handles(tm, mesh, np);
+  const internal::Face_connection c(mesh);
+  const internal::Vertex_curvature_samples samples(handles.vertex_handles, kmax, kmin, dmax);
+  const std::vector<double> vertex_confidence = internal::curvature_line_confidence(mesh, samples, settings.confidence);
+  Curvature_line_smoothing_report report;
+  report.confidence = internal::confidence_report(mesh, vertex_confidence);
+  std::vector<std::complex<double>> z;
+  if(report.confidence.defined_vertices < mesh.number_of_vertices())
+    z = internal::continued_line_field(c, samples, vertex_confidence, settings, report.iterations, report.residual);
+  for(std::size_t v = 0; v < mesh.number_of_vertices(); ++v)
+  {
+    const auto handle = handles.vertex_handles[v];
+    put(confidence, handle, vertex_confidence[v]);
+    const Eigen::Vector3d n = mesh.vertex_normal(int(v));
+    const Eigen::Vector3d& estimate = samples.direction[v];
+    if(vertex_confidence[v] >= 1 || !(n.squaredNorm() > 0))
+    {
+      put(line_dmax, handle, Vector(estimate.x(), estimate.y(), estimate.z()));
+      continue;
+    }
+    const Eigen::Vector3d b1 = n.unitOrthogonal(), b2 = n.cross(b1);
+    const std::complex<double> field = internal::vertex_line_field(c, z, v, b1, b2);
+    const std::complex<double> estimated = std::polar(1.0, 2 * std::atan2(estimate.dot(b2), estimate.dot(b1)));
+    const double w = vertex_confidence[v];
+    const std::complex<double> mean =
+      w * estimated + (1 - w) * (std::abs(field) > 0 ? field / std::abs(field) : std::complex<double>(0, 0));
+    const Eigen::Vector3d d = internal::frame_direction(std::abs(mean) > 0 ? mean : estimated, b1, b2);
+    put(line_dmax, handle, Vector(d.x(), d.y(), d.z()));
   }
   return report;
 }

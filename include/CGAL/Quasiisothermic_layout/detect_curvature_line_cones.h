@@ -85,9 +85,8 @@ public:
     for(int w : near)
     {
       const Eigen::Vector3d p = c.point(w) - origin_;
-      const Eigen::Vector3d& d = samples.direction[std::size_t(w)];
       at_.push_back(Eigen::Vector2d(p.dot(b1_), p.dot(b2_)) / radius_);
-      q_.push_back(std::polar(samples.half_difference[std::size_t(w)], 2 * std::atan2(d.dot(b2_), d.dot(b1_))));
+      q_.push_back(samples.traceless(w, b1_, b2_));
     }
   }
 

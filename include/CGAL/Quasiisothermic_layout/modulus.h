@@ -30,6 +30,10 @@ struct Modulus_statistics
   double boundary_max = 0;       ///< max of Q over the boundary edges (zero by construction)
   std::size_t edges = 0;          ///< the edges measured
   std::size_t boundary_edges = 0; ///< the boundary edges among them
+  /// Edges left out of the statistics: where the curvature lines are not defined (a sphere,
+  /// a plane, around an umbilic), \f$\alpha\f$ is a choice of the pipeline, not a property
+  /// of the surface, and its modulus measures nothing.
+  std::size_t left_out_edges = 0;
 };
 
 /// \ingroup PkgQuasiisothermicLayoutRef
@@ -53,20 +57,25 @@ double layout_line_angle(typename boost::graph_traits<TriangleMesh>::edge_descri
 /// Computes the quasiisothermic modulus of every edge (paper eq. 2),
 /// \f$Q^\alpha(ij) = |\alpha_{ij} - \tilde\alpha_{ij}|\f$ taken modulo \f$\pi\f$ (in
 /// \f$[0, \pi/2]\f$), where \f$\tilde\alpha\f$ is the angle of the edge image with the \f$v\f$
-/// axis, and returns its statistics.
+/// axis, and returns its statistics over the edges that `measured` selects.
 ///
 /// In the pipeline (`Quasiisothermic_mesh_layout`): at the end of the layout stage, on the
-/// corrected layout.
+/// corrected layout, over the edges whose two vertices have their principal directions
+/// defined (`compute_curvature_line_confidence()` of at least 1/2).
 ///
 /// \tparam TriangleMesh a model of `FaceListGraph` and `EdgeListGraph`
 /// \tparam EdgeAngleMap a readable property map from edges to `double`: \f$\alpha\f$
 /// \tparam HalfedgeUVMap a readable property map from halfedges to a 2D point type: the
 ///         corner of `target(h)` in `face(h)` (as written by `Quasiisothermic_parameterization`)
-/// \tparam EdgeModulusMap a writable property map from edges to `double`
+/// \tparam EdgeModulusMap a writable property map from edges to `double`, written for every edge
+/// \tparam EdgeMeasuredMap a readable property map from edges to `bool`: the edges of the
+///         statistics. <b>%Default:</b> all
 template <class TriangleMesh, class EdgeAngleMap, class HalfedgeUVMap,
-          class EdgeModulusMap = CGAL::Constant_property_map<typename boost::graph_traits<TriangleMesh>::edge_descriptor, double>>
+          class EdgeModulusMap = CGAL::Constant_property_map<typename boost::graph_traits<TriangleMesh>::edge_descriptor, double>,
+          class EdgeMeasuredMap = CGAL::Constant_property_map<typename boost::graph_traits<TriangleMesh>::edge_descriptor, bool>>
 Modulus_statistics compute_modulus(const TriangleMesh& tm, EdgeAngleMap alpha, HalfedgeUVMap uv,
-                                   EdgeModulusMap modulus = EdgeModulusMap())
+                                   EdgeModulusMap modulus = EdgeModulusMap(),
+                                   EdgeMeasuredMap measured = EdgeMeasuredMap(true))
 {
   Modulus_statistics s;
   double sum = 0, sum_sq = 0;
@@ -74,6 +83,11 @@ Modulus_statistics compute_modulus(const TriangleMesh& tm, EdgeAngleMap alpha, H
   {
     const double q = internal::line_angle_distance(get(alpha, e), layout_line_angle(e, tm, uv));
     put(modulus, e, q);
+    if(!get(measured, e))
+    {
+      ++s.left_out_edges;
+      continue;
+    }
     ++s.edges;
     sum += q;
     sum_sq += q * q;
