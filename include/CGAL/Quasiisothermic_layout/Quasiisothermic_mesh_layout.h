@@ -176,8 +176,8 @@ struct Quasiisothermic_layout_report
   /// The curvature line field the layout follows (`continue_curvature_line_field()`): the
   /// confidence in the estimated directions, and the continuation where they are not defined.
   Curvature_line_smoothing_report curvature_line_field;
-  /// No vertex has its directions defined (a spherical cap): the boundary alignment is free
-  /// (`set_free_boundary_line_angles()`) and the layout has no cone.
+  /// The directions are defined nowhere, on less than 1% of the area (a spherical cap): the
+  /// boundary alignment is free (`set_free_boundary_line_angles()`) and the layout has no cone.
   bool free_boundary = false;
 
   // layout
@@ -592,7 +592,20 @@ private:
     for(const auto& i : inserted)
       for(halfedge_descriptor h : halfedges_around_target(i.vertex, tm_))
         put(curvature_.alpha, edge(h, tm_), get(from_vertices, edge(h, tm_)));
-    follow_curvature_line_field(field_settings_);
+    // A vertex on the boundary changes the boundary angles: the field is followed again. An
+    // interior one (at an umbilic) is as sure of its directions as the least of its
+    // neighbours, and the field elsewhere stays.
+    if(std::any_of(inserted.begin(), inserted.end(), [&](const auto& i) { return is_border(i.vertex, tm_); }))
+      follow_curvature_line_field(field_settings_);
+    else
+      for(const auto& i : inserted)
+      {
+        double least = 1;
+        for(vertex_descriptor w : vertices_around_target(halfedge(i.vertex, tm_), tm_))
+          least = std::min(least, double(get(curvature_.confidence, w)));
+        put(curvature_.confidence, i.vertex, least);
+        put(curvature_.line_dmax, i.vertex, get(curvature_.dmax, i.vertex));
+      }
   }
 
   // The field the layout follows (continue_curvature_line_field()) with the smoothing of
@@ -610,7 +623,7 @@ private:
     compute_curvature_line_angles(tm_, curvature_.line_dmax, from_field, parameters::vertex_point_map(vpm_));
     for(edge_descriptor e : edges(tm_))
       if(edge_confidence(e) < 1) put(curvature_.alpha, e, get(from_field, e));
-    if(report_.curvature_line_field.confidence.defined_vertices == 0)
+    if(report_.curvature_line_field.confidence.defined_area_fraction < 0.01)
       report_.free_boundary = set_free_boundary_line_angles(tm_, curvature_.alpha, parameters::vertex_point_map(vpm_));
   }
 

@@ -175,8 +175,8 @@ Boundary_angles_summary compute_boundary_angles(const TriangleMesh& tm, EdgeAngl
 /// hemisphere becomes a round disk), its grid turned to agree best, on doubled angles
 /// weighted by edge length, with the angles `alpha` had.
 ///
-/// In the pipeline (`Quasiisothermic_mesh_layout`): when no vertex has its directions
-/// defined (`compute_curvature_line_confidence()`); the cones are then none.
+/// In the pipeline (`Quasiisothermic_mesh_layout`): when the directions are defined on less
+/// than 1% of the area (`compute_curvature_line_confidence()`); the cones are then none.
 ///
 /// \tparam TriangleMesh a model of `FaceListGraph` and `HalfedgeListGraph`, oriented
 /// \tparam EdgeAngleMap a read-write property map from edges to `double`; only boundary

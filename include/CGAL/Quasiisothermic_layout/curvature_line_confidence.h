@@ -37,8 +37,8 @@ struct Curvature_line_confidence_parameters
   /// trend.
   double radius = 3;
   /// At or below this ratio of anisotropy to scatter the directions are not defined
-  /// (confidence 0): the direction of a single estimate is then uncertain by more than
-  /// about 15 degrees.
+  /// (confidence 0): the direction of a single estimate is then uncertain by about 15
+  /// degrees or more.
   double undefined_ratio = 2;
   /// At or above this ratio they are (confidence 1); in between the confidence rises
   /// smoothly.
