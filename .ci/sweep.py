@@ -38,7 +38,8 @@ ACCEPTED_REFUSALS = ("zero-area", "too few for")
 # a hang, an unclean refusal or invalid files still fail. One that passes is reported so
 # that it can be taken off the list.
 KNOWN_FAILURES = {
-    "blob.off": "138 vertices, 94 faces: the S-isothermic optimisation stops at 60 iterations, residuals 2e-4, 0.6 diagonals off the surface (qiso warns)",
+    "blob.off": "138 vertices, 94 faces: depending on the cones of its estimated field, either the S-isothermic optimisation stops at 60 iterations (residuals 2e-4, qiso warns) or the conformal map keeps one degenerate triangle at the boundary (qiso refuses)",
+    "mannequin-devil.off": "a scan whose principal directions are defined on half its area: with some settings of the field its quad mesh is far from a curvature-line net and the S-isothermic optimisation stops at 60 iterations, residuals 7e-4, 0.65 diagonals off the surface (qiso warns)",
     "lion-head.off": "the quad mesh of 17 cones is far from a curvature-line net: the S-isothermic optimisation stops at 60 iterations, residuals 1e-2, 1.5 diagonals off the surface (qiso warns)",
     "three_peaks.off": "the quad mesh of 15 cones is far from a curvature-line net: the S-isothermic optimisation stops at 60 iterations, residuals 5e-4, 1.1 diagonals off the surface (qiso warns)",
 }

@@ -692,8 +692,9 @@ TEST(CurvatureLineField, ContinuesTheWallsParallelsIntoTheCapsulesCap)
 
 TEST(CurvatureLineField, SphereCapHasNoSingularity)
 {
-  // Umbilic everywhere: the smoothest line field of the disk, whose boundary angles need no
-  // cone, with exact curvatures (no anisotropy), estimated ones and estimated ones under 1% noise.
+  // Umbilic everywhere: a smooth line field of the disk without singularity, whose boundary
+  // angles need no cone, with exact curvatures (no anisotropy), estimated ones, and estimated
+  // ones under 1% noise.
   for(int variant = 0; variant < 3; ++variant)
   {
     const Reference_mesh ref = make_reference_mesh("sphere-cap", 3000, variant == 2 ? 0.01 : 0.0);

@@ -49,13 +49,14 @@ struct Curvature_line_singularity_parameters
   /// \f$\bar q\f$) where its directions are defined, by the confidence \f$c_f\f$ of the
   /// face's corners (`compute_curvature_line_confidence()`). Where they are not, the field
   /// continues the defined one smoothly, and far from any defined part it follows, with the
-  /// small weight \f$\epsilon\f$ (`undefined_field_weight`), the smoothest line field of the
-  /// mesh \f$s\f$: on a sphere cap, a field without singularity. The modulus of \f$q\f$
+  /// small weight \f$\epsilon\f$ (`undefined_field_weight`), a smooth line field of the mesh
+  /// \f$s\f$ (its longest axis projected onto the faces and smoothed): on a sphere cap, a
+  /// field without singularity. The modulus of \f$q\f$
   /// weights the fidelity too, so near umbilics the field is interpolated from around them.
   double smoothing_length = 2.0;
   /// How the confidence in the estimated directions is measured.
   Curvature_line_confidence_parameters confidence;
-  /// The weight \f$\epsilon\f$ of the smoothest field where the directions are not
+  /// The weight \f$\epsilon\f$ of the smooth field \f$s\f$ where the directions are not
   /// defined, relative to the fidelity where they are: small, so that the field there
   /// continues the defined one over many edge lengths (about \f$\ell/\sqrt{\epsilon}\f$).
   double undefined_field_weight = 1e-3;
@@ -258,12 +259,13 @@ inline std::vector<std::complex<double>> smooth_line_field(const Face_connection
   return z;
 }
 
-/// The smoothest line field of the mesh, of unit modulus per face (zero where it vanishes):
-/// the eigenvector of the smallest eigenvalue of the connection Laplacian, by inverse
-/// iteration with a shift of one over the square of a tenth of the mesh's size. It starts
-/// from the mesh's axis of largest extent projected onto every face, which on a dome or a
-/// cap has no singularity, so that the few iterations needed keep none either.
-inline std::vector<std::complex<double>> smoothest_line_field(const Face_connection& c, double tolerance,
+/// A smooth line field of the mesh, of unit modulus per face (zero where it vanishes), on
+/// the way to the smoothest one (the eigenvector of the smallest eigenvalue of the
+/// connection Laplacian): the mesh's axis of largest extent projected onto every face, which
+/// on a dome or a cap is smooth and has no singularity, then four steps of inverse iteration
+/// with a shift of one over the square of a tenth of the mesh's size, at most five edge
+/// lengths, which smooth out what the projection leaves of the mesh's creases.
+inline std::vector<std::complex<double>> axis_line_field(const Face_connection& c, double tolerance,
                                                               std::size_t max_iterations)
 {
   using Complex = std::complex<double>;
@@ -285,9 +287,9 @@ inline std::vector<std::complex<double>> smoothest_line_field(const Face_connect
     z[f] = d.squaredNorm() > 0 ? std::polar(d.squaredNorm(), 2 * c.frame_angle(int(f), d)) : Complex(0, 0);
     area += c.face_area[f];
   }
-  const double length = std::max(0.1 * std::sqrt(area), 2 * mesh.mean_edge_length);
+  const double length = std::clamp(0.1 * std::sqrt(area), 2 * mesh.mean_edge_length, 5 * mesh.mean_edge_length);
   const std::vector<double> weight(nf, 1.0);
-  for(int step = 0; step < 8; ++step)
+  for(int step = 0; step < 4; ++step)
   {
     std::size_t iterations = 0;
     double residual = 0;
@@ -329,18 +331,20 @@ inline std::vector<std::complex<double>> continued_line_field(const Face_connect
   }
   const double mean_modulus = defined_area > 0 && defined_modulus > 0 ? defined_modulus / defined_area : 1.0;
   const double epsilon = settings.undefined_field_weight;
-  // The smoothest field matters only where large parts are undefined; around an umbilic
+  // The smooth field s matters only where large parts are undefined; around an umbilic
   // the continuation alone fills the gap.
-  std::vector<Complex> smoothest;
+  std::vector<Complex> smooth;
   if(epsilon > 0 && undefined_area > 0.01 * (defined_area + undefined_area))
-    smoothest = smoothest_line_field(c, settings.solver_tolerance, settings.max_solver_iterations);
+    smooth = axis_line_field(c, settings.solver_tolerance, settings.max_solver_iterations);
+  // Nothing defined to continue: the field is the smooth one.
+  if(!smooth.empty() && defined_area < 0.01 * (defined_area + undefined_area)) return smooth;
   std::vector<double> weight(nf);
   std::vector<Complex> target(nf);
   for(std::size_t f = 0; f < nf; ++f)
   {
-    const double defined = face_confidence[f], undefined = smoothest.empty() ? 0.0 : epsilon * (1 - defined);
+    const double defined = face_confidence[f], undefined = smooth.empty() ? 0.0 : epsilon * (1 - defined);
     weight[f] = defined + undefined;
-    const Complex sum = defined * q[f] / mean_modulus + (smoothest.empty() ? Complex(0, 0) : undefined * smoothest[f]);
+    const Complex sum = defined * q[f] / mean_modulus + (smooth.empty() ? Complex(0, 0) : undefined * smooth[f]);
     target[f] = weight[f] > 0 ? sum / weight[f] : Complex(0, 0);
   }
   return smooth_line_field(c, weight, target, target, settings.smoothing_length * mesh.mean_edge_length,
@@ -516,9 +520,9 @@ smooth_curvature_line_field(const TriangleMesh& tm, VertexCurvatureMap kmax, Ver
 /// `dmax` where it is defined (confidence 1, `compute_curvature_line_confidence()`), the
 /// direction of the field of the singularity detection where it is not (confidence 0: a
 /// sphere, a plane, the neighbourhood of an umbilic), and in between their mean on doubled
-/// angles, weighted by the confidence. Where nothing is defined the field is the
-/// smoothest line field of the mesh, which on a disk like a spherical cap has no
-/// singularity; where a defined part surrounds an undefined one, it continues the defined
+/// angles, weighted by the confidence. Where nothing is defined the field is a
+/// smooth line field of the mesh (its longest axis projected and smoothed), which on a disk
+/// like a spherical cap has no singularity; where a defined part surrounds an undefined one, it continues the defined
 /// field smoothly (see `Curvature_line_singularity_parameters::smoothing_length`). Edge
 /// angles computed from it (`compute_curvature_line_angles()`) give boundary angles that
 /// follow the field, not the noise of the estimate; the cones of
