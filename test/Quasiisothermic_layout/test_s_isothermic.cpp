@@ -1056,7 +1056,7 @@ TEST(Domes, HemisphereOfTheSharedData)
   // aligned with any field: with the free boundary it is a round disk.
   Mesh mesh;
   const std::string path = std::string(QISO_SHARED_DATA_DIR) + "/hemisphere.obj";
-  if(!CGAL::IO::read_polygon_mesh(path, mesh)) GTEST_SKIP() << "no " << path;
+  ASSERT_TRUE(CGAL::IO::read_polygon_mesh(path, mesh)) << "cannot read " << path;
   EXPECT_LE(expect_dome_is_one_grid(mesh, "hemisphere.obj"), 3.0);
 }
 #endif

@@ -246,12 +246,7 @@ bool set_free_boundary_line_angles(const TriangleMesh& tm, EdgeAngleMap alpha,
   for(std::size_t k = 0; k < n; ++k)
     agreement += edge_length[k] * std::polar(1.0, 2 * (get(alpha, edge(loop[k], tm)) - free_alpha[k]));
   const double turn = 0.5 * std::arg(agreement);
-  for(std::size_t k = 0; k < n; ++k)
-  {
-    double a = std::remainder(free_alpha[k] + turn, pi); // in [-pi/2, pi/2]
-    if(a <= -pi / 2) a += pi;
-    put(alpha, edge(loop[k], tm), a);
-  }
+  for(std::size_t k = 0; k < n; ++k) put(alpha, edge(loop[k], tm), internal::wrap_to_half_pi(free_alpha[k] + turn));
   return true;
 }
 
