@@ -8,6 +8,7 @@
 
 // The pipeline.
 #include <CGAL/Quasiisothermic_layout/Quasiisothermic_mesh_layout.h>
+#include <CGAL/Quasiisothermic_layout/Surface_topology.h>
 
 // 1. Principal curvatures and the edge angles.
 #include <CGAL/Quasiisothermic_layout/Adaptive_jet_curvature_estimator.h>

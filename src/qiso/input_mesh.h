@@ -7,7 +7,7 @@
 // allocate from (header counts, per-face vertex counts, PLY list lengths) by what the
 // file can hold. The polygon soup is then repaired where the repair is unambiguous and
 // checked for everything the method needs (finite coordinates, valid indices, a
-// manifold, orientable, connected disk). Every refusal is an Input_error whose message
+// manifold, orientable, connected surface of genus 0). Every refusal is an Input_error whose message
 // names what was found and where.
 //
 // Accepted repairs, each counted in Input_repairs:
@@ -17,7 +17,7 @@
 //   orient_polygon_soup), keeping the orientation of the majority of the faces;
 // - polygons with more than three sides are triangulated;
 // - zero-area triangles are repaired by CGAL's degenerate-face removal (edge flips,
-//   removal of boundary caps) when that keeps every vertex and the disk topology.
+//   removal of boundary caps) when that keeps every vertex and the topology.
 // Vertices that belong to no face are refused: the outputs list the file's vertices in
 // file order, and such a vertex would have no values there.
 
@@ -83,7 +83,7 @@ struct Input_repairs
   std::size_t repaired_degenerate_faces = 0; // zero-area triangles removed by flips or boundary cuts
 };
 
-/// The checked input: a triangulated, manifold, connected, oriented disk.
+/// The checked input: a triangulated, manifold, connected, oriented surface of genus 0.
 ///
 /// When no vertex was merged, vertex `i` of `mesh` is vertex `i` of the file. Otherwise the
 /// mesh has one vertex per class of exact duplicates, in the file order of their first
@@ -982,7 +982,7 @@ inline long long euler_characteristic(const Mesh& mesh)
 
 /// The steps of parse_input_mesh(), in the order run() takes them: the file's soup is read
 /// and checked, exact duplicate vertices are merged, the soup is checked to be a manifold
-/// and oriented, then the mesh is built, checked to be a disk, triangulated and rid of its
+/// and oriented, then the mesh is built, checked to be of genus 0, triangulated and rid of its
 /// zero-area triangles. Each step refuses with an Input_error naming what it found.
 class Input_mesh_parser
 {
@@ -1012,7 +1012,7 @@ public:
       orient_faces(uses);
     }
     build_polygon_mesh();
-    check_disk_topology();
+    check_genus_zero_topology();
     check_extent();
     triangulate_polygons();
     repair_degenerate_faces();
@@ -1277,22 +1277,21 @@ private:
       throw Input_error(at_ + ": could not build a polygon mesh from the faces");
   }
 
-  /// One component, one boundary loop, genus 0: the disk the method needs.
-  void check_disk_topology() const
+  /// One component of genus 0, with any number of boundary loops: the surfaces the method
+  /// takes (a disk, a disk with holes, a closed surface).
+  void check_genus_zero_topology() const
   {
     const std::size_t components = count_components(mesh_);
     const std::size_t loops = count_boundary_loops(mesh_);
     const long long chi = euler_characteristic(mesh_);
     if(components > 1)
       throw Input_error(at_ + " has " + std::to_string(components) +
-                        " connected components; the method needs one disk");
-    if(loops == 0)
-      throw Input_error(at_ + " is a closed surface (no boundary, Euler characteristic " + std::to_string(chi) +
-                        ", genus " + std::to_string((2 - chi) / 2) + "); the method needs a disk");
+                        " connected components; the method takes one surface at a time");
     const long long genus = (2 - (long long)loops - chi) / 2;
-    if(loops > 1 || genus != 0)
-      throw Input_error(at_ + " is not a disk: " + std::to_string(loops) + " boundary loop" + (loops > 1 ? "s" : "") +
-                        ", genus " + std::to_string(genus) + "; the method needs one boundary loop and genus 0");
+    if(genus != 0)
+      throw Input_error(at_ + " has genus " + std::to_string(genus) + " (" + std::to_string(loops) + " boundary loop" +
+                        (loops == 1 ? "" : "s") + ", Euler characteristic " + std::to_string(chi) +
+                        "); the method takes surfaces of genus 0");
   }
 
   /// A bounding box diagonal of at least the minimal extent, far from underflow.
@@ -1350,7 +1349,7 @@ private:
   }
 
   /// Zero-area triangles are removed by CGAL's edge flips and boundary cuts (a repair) when
-  /// that keeps every vertex and the disk; otherwise the first of them is named.
+  /// that keeps every vertex and the topology; otherwise the first of them is named.
   void repair_degenerate_faces()
   {
     std::size_t degenerate = 0;
@@ -1361,7 +1360,8 @@ private:
     const std::string refusal = at_ + ": " + std::to_string(degenerate) + " zero-area triangle" +
                                 (degenerate > 1 ? "s" : "") + ", the first with corners (" +
                                 corner_list(first_degenerate) + ")";
-    const std::size_t vertex_count = mesh_.number_of_vertices();
+    const std::size_t vertex_count = mesh_.number_of_vertices(), loops = count_boundary_loops(mesh_);
+    const long long chi = euler_characteristic(mesh_);
     bool repaired = false;
     try
     {
@@ -1371,20 +1371,21 @@ private:
     {
       repaired = false;
     }
-    if(!repaired || !degenerate_repair_kept_disk(vertex_count))
+    if(!repaired || !degenerate_repair_kept_topology(vertex_count, loops, chi))
       throw Input_error(refusal + "; it cannot be repaired without removing vertices");
     result_.repairs.repaired_degenerate_faces = degenerate;
   }
 
   /// Whether the removal of the zero-area triangles left every one of the `vertex_count`
-  /// vertices, a valid triangulated disk, no vertex with two boundary passes and no
-  /// zero-area triangle. Collects the garbage of the removal.
-  bool degenerate_repair_kept_disk(std::size_t vertex_count)
+  /// vertices, a valid triangle mesh with the `loops` boundary loops and the Euler
+  /// characteristic `chi` it had, no vertex with two boundary passes and no zero-area
+  /// triangle. Collects the garbage of the removal.
+  bool degenerate_repair_kept_topology(std::size_t vertex_count, std::size_t loops, long long chi)
   {
     if(mesh_.number_of_removed_vertices() != 0 || mesh_.number_of_vertices() != vertex_count) return false;
     if(!mesh_.is_valid(false) || !CGAL::is_triangle_mesh(mesh_)) return false;
     mesh_.collect_garbage();
-    if(count_boundary_loops(mesh_) != 1 || euler_characteristic(mesh_) != 1) return false;
+    if(count_boundary_loops(mesh_) != loops || euler_characteristic(mesh_) != chi) return false;
     for(auto v : mesh_.vertices())
     {
       if(mesh_.is_isolated(v)) return false;

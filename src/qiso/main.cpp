@@ -15,6 +15,7 @@
 #include "report_json.h"
 
 #include <CGAL/Quasiisothermic_layout/internal/Stopwatch.h>
+#include <CGAL/Quasiisothermic_layout/internal/surface_topology.h>
 
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/bounding_box.h>
@@ -58,6 +59,8 @@ Input_description describe(const Input_mesh& input)
     if(m.is_border(e)) ++d.boundary_edges;
   }
   d.mean_edge_length = length / double(m.number_of_edges());
+  d.topology = CGAL::Quasiisothermic_layout::internal::surface_topology(
+    CGAL::Quasiisothermic_layout::internal::make_indexed_triangle_mesh(m));
   const auto box = CGAL::bbox_3(m.points().begin(), m.points().end());
   d.bbox_diagonal = std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
                               CGAL::square(box.zmax() - box.zmin()));

@@ -25,6 +25,7 @@ struct Input_description
   double mean_edge_length = 0;
   double bbox_diagonal = 0;
   std::size_t boundary_edges = 0;
+  QL::Surface_topology topology;
 };
 
 /// The number of a mesh vertex in qiso's outputs (cones.txt, report.json): its vertex in the
@@ -50,6 +51,10 @@ inline Json input_json(const Input_mesh& input, const Input_description& d)
   in["triangles"] = input.mesh.number_of_faces();
   in["edges"] = input.mesh.number_of_edges();
   in["boundary_edges"] = d.boundary_edges;
+  in["components"] = d.topology.components;
+  in["boundary_loops"] = d.topology.boundary_loops;
+  in["euler_characteristic"] = d.topology.euler_characteristic;
+  in["genus"] = d.topology.genus;
   in["mean_edge_length"] = d.mean_edge_length;
   in["bbox_diagonal"] = d.bbox_diagonal;
   const Input_repairs& r = input.repairs;
@@ -122,6 +127,15 @@ inline Json boundary_json(const Layout_report& report)
   b["theta_mean"] = r.mean_angle;
   b["max_deviation_from_surface_angle"] = r.max_deviation_from_surface;
   b["boundary_curvature_over_pi"] = r.boundary_curvature_over_pi;
+  Json loops = Json::array();
+  for(const QL::Boundary_loop_angles& loop : r.loops)
+  {
+    Json item = Json::array();
+    item.push_back(loop.vertices);
+    item.push_back(loop.boundary_curvature_over_pi);
+    loops.push_back(item);
+  }
+  b["loops"] = loops;
   b["euler_characteristic"] = r.euler_characteristic;
   b["required_cone_curvature_over_pi"] = r.required_cone_curvature_over_pi;
   b["gauss_bonnet_residual"] = report.parameterization.gauss_bonnet.residual;

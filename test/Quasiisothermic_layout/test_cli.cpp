@@ -607,9 +607,44 @@ TEST_F(Cli, UnreferencedVertices)
 
 TEST_F(Cli, ClosedSurface)
 {
-  const std::string octahedron = "OFF\n6 8 0\n1 0 0\n-1 0 0\n0 1 0\n0 -1 0\n0 0 1\n0 0 -1\n"
-                                 "3 0 2 4\n3 2 1 4\n3 1 3 4\n3 3 0 4\n3 2 0 5\n3 1 2 5\n3 3 1 5\n3 0 3 5\n";
-  expect_refused(file("octahedron.off", octahedron), {"closed surface", "Euler characteristic 2", "genus 0"});
+  // An ellipsoid: the icosahedron subdivided three times, on the unit sphere, stretched.
+  Soup s;
+  const double g = (1 + std::sqrt(5.0)) / 2;
+  for(const auto& p : std::vector<std::array<double, 3>>{{-1, g, 0}, {1, g, 0}, {-1, -g, 0}, {1, -g, 0}, {0, -1, g}, {0, 1, g},
+                                                         {0, -1, -g}, {0, 1, -g}, {g, 0, -1}, {g, 0, 1}, {-g, 0, -1}, {-g, 0, 1}})
+    s.points.push_back(p);
+  s.faces = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+             {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8}, {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  for(int level = 0; level < 3; ++level)
+  {
+    std::map<std::pair<long long, long long>, long long> midpoint;
+    auto middle = [&](long long a, long long b) {
+      const auto key = std::minmax(a, b);
+      const auto found = midpoint.find(key);
+      if(found != midpoint.end()) return found->second;
+      std::array<double, 3> m;
+      for(int k = 0; k < 3; ++k) m[k] = 0.5 * (s.points[std::size_t(a)][k] + s.points[std::size_t(b)][k]);
+      s.points.push_back(m);
+      return midpoint[key] = (long long)s.points.size() - 1;
+    };
+    std::vector<std::vector<long long>> finer;
+    for(const auto& f : s.faces)
+    {
+      const long long ab = middle(f[0], f[1]), bc = middle(f[1], f[2]), ca = middle(f[2], f[0]);
+      finer.insert(finer.end(), {{f[0], ab, ca}, {ab, f[1], bc}, {ca, bc, f[2]}, {ab, bc, ca}});
+    }
+    s.faces = finer;
+  }
+  for(auto& p : s.points)
+  {
+    const double r = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    p = {1.5 * p[0] / r, 1.2 * p[1] / r, 0.8 * p[2] / r};
+  }
+  expect_accepted(file("ellipsoid.off", to_off(s)), "ellipsoid");
+  const std::string report = slurp(dir / "ellipsoid" / "report.json");
+  EXPECT_EQ(report_integer(report, "boundary_loops"), 0);
+  EXPECT_EQ(report_integer(report, "genus"), 0);
+  EXPECT_EQ(report_integer(report, "required_cone_curvature_over_pi"), 4) << "four +pi cones on a closed surface";
 }
 
 TEST_F(Cli, NonManifoldEdge)
@@ -664,7 +699,10 @@ TEST_F(Cli, Annulus)
     if(i == 3 && j == 4) continue;
     holed.faces.push_back(s.faces[f]);
   }
-  expect_refused(file("annulus.ply", to_ply_binary(holed)), {"2 boundary loops", "genus 0"});
+  expect_accepted(file("annulus.ply", to_ply_binary(holed)), "annulus");
+  const std::string report = slurp(dir / "annulus" / "report.json");
+  EXPECT_EQ(report_integer(report, "boundary_loops"), 2);
+  EXPECT_EQ(report_integer(report, "required_cone_curvature_over_pi"), 0) << "a flat annulus needs no cone";
 }
 
 TEST_F(Cli, GenusWithBoundary)
@@ -687,7 +725,7 @@ TEST_F(Cli, GenusWithBoundary)
       s.faces.push_back({a, b, c});
       s.faces.push_back({a, c, d});
     }
-  expect_refused(file("holed_torus.off", to_off(s)), {"1 boundary loop", "genus 1"});
+  expect_refused(file("holed_torus.off", to_off(s)), {"genus 1", "1 boundary loop", "surfaces of genus 0"});
 }
 
 TEST_F(Cli, NonOrientable)

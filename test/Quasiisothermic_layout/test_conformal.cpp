@@ -1038,7 +1038,7 @@ TEST(Parameterization, ConesMakeUpTheBoundaryCurvature)
   }
 }
 
-TEST(Parameterization, RejectsInvalidConesAndNonDisks)
+TEST(Parameterization, RejectsInvalidConesAndSurfacesOfHigherGenus)
 {
   const Reference_mesh& ref = reference("enneper", 400);
   auto r = prepare(ref);
@@ -1077,7 +1077,10 @@ TEST(Parameterization, RejectsInvalidConesAndNonDisks)
   };
   Mesh closed;
   CGAL::make_icosahedron(closed, Kernel::Point_3(0, 0, 0), 1.0);
-  EXPECT_NE(topology_message(closed).find("0 boundary loops, genus 0"), std::string::npos) << topology_message(closed);
+  // A closed surface is taken, but not without cones: Gauss-Bonnet asks for 4 pi of them.
+  EXPECT_NE(topology_message(closed).find("closed surface of Euler characteristic 2"), std::string::npos)
+    << topology_message(closed);
+  EXPECT_NE(topology_message(closed).find("4 pi"), std::string::npos) << topology_message(closed);
 
   Mesh annulus;
   Reference_surfaces::copy_to_polygon_mesh(ref, annulus);
@@ -1092,7 +1095,8 @@ TEST(Parameterization, RejectsInvalidConesAndNonDisks)
     }
   }
   annulus.collect_garbage();
-  EXPECT_NE(topology_message(annulus).find("2 boundary loops, genus 0"), std::string::npos) << topology_message(annulus);
+  // An annulus is taken: whatever the outcome with alpha = 0, it is not about its topology.
+  EXPECT_EQ(topology_message(annulus).find("genus"), std::string::npos) << topology_message(annulus);
 
   // A torus with one face removed: one boundary loop, genus 1.
   Mesh handle;
@@ -1113,7 +1117,7 @@ TEST(Parameterization, RejectsInvalidConesAndNonDisks)
       if(!skipped) skipped = true;
       else handle.add_face(at(i, j), at(i + 1, j + 1), at(i, j + 1));
     }
-  EXPECT_NE(topology_message(handle).find("1 boundary loop, genus 1"), std::string::npos) << topology_message(handle);
+  EXPECT_NE(topology_message(handle).find("genus 1 (1 boundary loop"), std::string::npos) << topology_message(handle);
 }
 
 TEST(Parameterization, ProjectiveWeightsPreserveCircumcircles)

@@ -15,6 +15,8 @@
 #include <CGAL/Quasiisothermic_layout/internal/line_angles.h>
 #include <CGAL/Quasiisothermic_layout/internal/surface_topology.h>
 
+#include <CGAL/Kernel/global_functions.h>
+#include <CGAL/squared_distance_3.h>
 #include <CGAL/Named_function_parameters.h>
 #include <CGAL/boost/graph/named_params_helper.h>
 
@@ -24,6 +26,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <complex>
 #include <cstddef>
 #include <set>
 #include <stdexcept>
@@ -124,15 +127,17 @@ struct Parameterization_report
 
 /// \ingroup PkgQuasiisothermicLayoutRef
 ///
-/// A quasiisothermic parameterization of a triangulated disk (Sechelmann, R&ouml;rig, Bobenko
-/// 2012, Sec. 4): a discrete conformal map to the plane with cones, whose parameter lines meet
-/// every boundary edge at exactly the angle of the principal curvature line.
+/// A quasiisothermic parameterization of a triangulated surface of genus 0 (Sechelmann,
+/// R&ouml;rig, Bobenko 2012, Sec. 4; the paper's disks, and surfaces with holes or closed): a
+/// discrete conformal map to the plane with cones, whose parameter lines meet every boundary
+/// edge at exactly the angle of the principal curvature line.
 ///
 /// The steps, each with its own function in the package:
 /// 1. the boundary angles \f$\theta_j\f$ from \f$\alpha\f$ on the boundary edges
 ///    (`compute_boundary_angles()`), checked with the cones against Gauss-Bonnet
 ///    (`check_gauss_bonnet()`);
-/// 2. the cut graph: shortest paths from the cones to the boundary (`compute_cut_graph()`);
+/// 2. the cut graph: shortest paths that join the boundary loops (on a closed surface, the
+///    cones) into a tree, and from the other cones to it (`compute_cut_graph()`);
 /// 3. the conformal solve with angle sums \f$2\pi\f$ at ordinary interior vertices,
 ///    \f$2\pi - k\pi\f$ at cones, \f$\theta_j\f$ on the boundary (the `ConformalSolver`).
 ///    When it fails, or its metric has triangles that violate the triangle inequality (the
@@ -147,22 +152,24 @@ struct Parameterization_report
 ///    usual cause beforehand). `Conformal_solve_report::intrinsic_flips` says whether the
 ///    flips were needed;
 /// 4. a breadth-first layout of the cut disk with the new lengths, started with one boundary
-///    edge at its angle \f$\alpha\f$ from the \f$v\f$ axis: by construction every boundary
+///    edge (on a closed surface, one cut edge) at its angle \f$\alpha\f$ from the \f$v\f$
+///    axis: by construction every boundary
 ///    edge then meets the \f$v\f$ axis at its \f$\alpha\f$. Every corner of the input gets
 ///    the position of its vertex in the fan of faces between cut or boundary edges it lies in
 ///    (after flips, the input triangles are drawn straight between these positions);
 /// 5. a uniform scaling such that the grid of spacing `grid_spacing()` on the surface has
 ///    spacing 1 in the layout.
 ///
-/// Across a cut from a \f$\pm\pi\f$ cone the two sides differ by a rotation by \f$\pi\f$ and a
-/// translation; the translation is not yet rounded to the grid (the seamless correction is a
-/// separate step).
+/// Across a cut the two sides differ by a rotation by a multiple of \f$\pi/2\f$ (by \f$\pi\f$
+/// from a \f$\pm\pi\f$ cone; across a cut between boundary loops, by the turning of the
+/// loops it separates) and a translation; the translation is not yet rounded to the grid (the
+/// seamless correction is a separate step).
 ///
 /// In the pipeline (`Quasiisothermic_mesh_layout`): in the layout stage, after the cones; a layout
 /// with cuts then goes to `make_seamless()`.
 ///
-/// \tparam TriangleMesh a model of `FaceListGraph` and `EdgeListGraph`: a triangulated disk,
-///         oriented (the orientation gives the normal of the \f$\alpha\f$ convention)
+/// \tparam TriangleMesh a model of `FaceListGraph` and `EdgeListGraph`: a connected
+///         triangulated surface of genus 0, oriented (the orientation gives the normal of the \f$\alpha\f$ convention)
 /// \tparam ConformalSolver a model of `ConformalSolver`. The intrinsic Delaunay solve of
 ///         step 3 factorizes with its linear algebra: its traits object when it has
 ///         `solver_traits()`, else a default-constructed `Solver_traits` when it has that
@@ -206,7 +213,7 @@ public:
   /// \param seam receives the cut graph: `true` on its edges
   /// \param np optional `vertex_point_map`
   ///
-  /// \throws std::invalid_argument when the mesh is not a triangulated disk or a cone is
+  /// \throws std::invalid_argument when the mesh is not a connected surface of genus 0 or a cone is
   ///         invalid (boundary vertex, repeated vertex, curvature 0 or above pi);
   ///         `Gauss_bonnet_error` when the cones do not make up the curvature the boundary
   ///         requires; `Conformal_map_error` when the `ConformalSolver` fails on a mesh with
@@ -230,7 +237,7 @@ public:
     const auto eim = CGAL::get_initialized_edge_index_map(tm);
     const internal::Indexed_triangle_mesh mesh =
       internal::make_indexed_triangle_mesh(tm, parameters::vertex_point_map(vpm).edge_index_map(eim));
-    internal::check_triangulated_disk(mesh);
+    internal::check_genus_zero_surface(mesh);
     const internal::Indexed_triangle_mesh_descriptors<TriangleMesh> handles(tm, mesh, parameters::edge_index_map(eim));
     const std::size_t n = mesh.number_of_vertices(), ne = mesh.number_of_edges(), nf = mesh.number_of_faces();
 
@@ -366,16 +373,27 @@ public:
     for(double x : u) mean_u += x / double(n);
     for(double& x : u) x -= mean_u;
 
-    // The layout of the cut disk, started with the first boundary edge at its alpha; the
-    // corners of the input take the positions of their wedges.
+    // The layout of the cut disk, started with the first boundary edge (on a closed surface
+    // the first cut edge) at its alpha; the corners of the input take the positions of their
+    // wedges.
     int start_edge = -1;
     for(std::size_t f = 0; f < nf && start_edge < 0; ++f)
       for(int k = 0; k < 3 && start_edge < 0; ++k)
         if(mesh.face_across(int(f), k) < 0) start_edge = mesh.side_edge[f][std::size_t(k)];
+    const bool closed = start_edge < 0;
+    for(std::size_t e = 0; e < ne && start_edge < 0; ++e)
+      if(cut[e]) start_edge = int(e);
+    if(start_edge < 0)
+      throw Gauss_bonnet_error("a closed surface has no layout in the plane without cones");
     std::vector<std::array<std::array<double, 2>, 3>> flat_corner, corner;
     internal::lay_out_intrinsic(triangulation, u, start_edge, get(alpha, handles.edge_handles[std::size_t(start_edge)]),
                                 flat_corner);
     const double closure = internal::corners_by_wedge(input_triangulation, triangulation, flat_corner, corner);
+
+    // On a closed surface the start edge alone fixes the rotation of the layout, and its
+    // alpha may be off (the cut edges start at cones, near umbilics): the layout is turned
+    // to fit the line angles of all edges at once.
+    if(closed) turn_to_fit_line_angles(mesh, handles, alpha, corner, flat_corner);
 
     // Scale to grid units.
     report.grid_spacing = grid_spacing(report.surface_area, report.mean_edge_length, options_);
@@ -435,6 +453,34 @@ private:
       internal::Conformal_solver_traits<ConformalSolver> traits;
       return internal::solve_conformal_with_intrinsic_flips(traits, triangulation, target, u, 1e-10, 100);
     }
+  }
+
+  // Rotates the layout by the angle that best fits the line angles of the edges: the
+  // length-weighted mean of the doubled misfits (alpha is a line angle, defined modulo pi).
+  template <class EdgeAngleMap>
+  static void turn_to_fit_line_angles(const internal::Indexed_triangle_mesh& mesh,
+                                      const internal::Indexed_triangle_mesh_descriptors<TriangleMesh>& handles,
+                                      EdgeAngleMap alpha, std::vector<std::array<std::array<double, 2>, 3>>& corner,
+                                      std::vector<std::array<std::array<double, 2>, 3>>& flat_corner)
+  {
+    std::complex<double> misfit = 0;
+    for(std::size_t f = 0; f < corner.size(); ++f)
+      for(int k = 0; k < 3; ++k)
+      {
+        const auto& p = corner[f][std::size_t((k + 2) % 3)];
+        const auto& q = corner[f][std::size_t(k)];
+        const double a = internal::line_angle(q[0] - p[0], q[1] - p[1]);
+        const double expected = get(alpha, handles.edge_handles[std::size_t(mesh.side_edge[f][std::size_t(k)])]);
+        misfit += std::hypot(q[0] - p[0], q[1] - p[1]) * std::polar(1.0, 2 * (a - expected));
+      }
+    if(std::abs(misfit) == 0) return;
+    // The line angle is measured from the v axis clockwise (tan alpha = du/dv): turning the
+    // layout counterclockwise by t lowers every line angle by t.
+    const double t = 0.5 * std::arg(misfit);
+    const double c = std::cos(t), s = std::sin(t);
+    for(auto* corners : {&corner, &flat_corner})
+      for(auto& triangle : *corners)
+        for(auto& p : triangle) p = {c * p[0] - s * p[1], s * p[0] + c * p[1]};
   }
 
   static double signed_area(const std::array<std::array<double, 2>, 3>& c)

@@ -37,10 +37,24 @@ struct Gauss_bonnet_error : std::invalid_argument
 
 /// \ingroup PkgQuasiisothermicLayoutRef
 ///
+/// The boundary angles of one boundary loop, walked with the surface on its left.
+struct Boundary_loop_angles
+{
+  std::size_t vertices = 0; ///< its vertices
+  /// \f$\sum_j (\pi - \theta_j)\f$ over the loop: its turning in the layout, a multiple of
+  /// \f$\pi\f$ (every edge keeps its line angle, so the loop closes up modulo \f$\pi\f$)
+  double boundary_curvature = 0;
+  int boundary_curvature_over_pi = 0; ///< the same, an integer multiple of pi
+};
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
 /// The boundary conditions of a curvature-aligned layout (paper Sec. 4.2) and their
 /// Gauss-Bonnet bookkeeping (Sec. 4.3).
 struct Boundary_angles_summary
 {
+  /// Every boundary loop, in the order of their first border halfedge.
+  std::vector<Boundary_loop_angles> loops;
   std::size_t boundary_vertices = 0; ///< the number of boundary vertices
   double min_angle = 0;  ///< the smallest interior angle \f$\theta_j\f$
   double max_angle = 0;  ///< the largest \f$\theta_j\f$
@@ -49,8 +63,9 @@ struct Boundary_angles_summary
   double max_deviation_from_surface = 0;
   /// \f$\sum_j (\pi - \theta_j)\f$: the total geodesic curvature of the boundary in the layout
   double boundary_curvature = 0;
-  int boundary_curvature_over_pi = 0; ///< the same, an integer multiple of pi
-  int euler_characteristic = 0;       ///< V - E + F
+  /// the same, an integer multiple of pi: the sum over the loops
+  int boundary_curvature_over_pi = 0;
+  int euler_characteristic = 0;       ///< V - E + F; \f$2 - b\f$ for genus 0 with \f$b\f$ loops
   /// \f$2\chi - \f$ `boundary_curvature_over_pi`: the total cone curvature, in units of pi,
   /// that Gauss-Bonnet requires in the interior
   int required_cone_curvature_over_pi = 0;
@@ -114,6 +129,10 @@ double surface_angle_sum(typename boost::graph_traits<TriangleMesh>::vertex_desc
 /// Sec. 4.2): `boundary_interior_angle()` of the two boundary edges at the vertex, with the
 /// representative closest to the surface angle sum. A layout with these boundary angles and
 /// one boundary edge placed at its \f$\alpha\f$ has every boundary edge at its \f$\alpha\f$.
+/// Every boundary loop is walked with the surface on its left and reported on its own
+/// (`Boundary_angles_summary::loops`); Gauss-Bonnet takes their total with
+/// \f$\chi = 2 - b\f$ on a surface of genus 0 with \f$b\f$ loops. A closed surface has no
+/// boundary vertex, and its cones must make up \f$2\pi\chi\f$.
 ///
 /// In the pipeline (`Quasiisothermic_mesh_layout`): its `required_cone_curvature_over_pi` is the
 /// total the automatic cones must have (`detect_curvature_line_cones()`), and
@@ -140,25 +159,37 @@ Boundary_angles_summary compute_boundary_angles(const TriangleMesh& tm, EdgeAngl
   s.min_angle = std::numeric_limits<double>::infinity();
   s.max_angle = -s.min_angle;
   double sum = 0;
-  for(auto h : halfedges(tm))
+  const auto him = CGAL::get_initialized_halfedge_index_map(tm);
+  std::vector<char> walked(num_halfedges(tm), 0);
+  for(auto first : halfedges(tm))
   {
-    if(!is_border(h, tm)) continue;
-    // The border halfedge h runs against the surface-on-the-left walk; the boundary edge
-    // that arrives at v = source(h) in that walk is edge(h), the one leaving it is edge(prev(h)).
-    const auto v = source(h, tm);
-    const double a_in = get(alpha, edge(h, tm)), a_out = get(alpha, edge(prev(h, tm), tm));
-    const double surface = internal::surface_angle_sum(v, tm, vpm);
-    const double t = boundary_interior_angle(a_in, a_out, surface);
-    put(theta, v, t);
-    ++s.boundary_vertices;
-    s.min_angle = std::min(s.min_angle, t);
-    s.max_angle = std::max(s.max_angle, t);
-    sum += t;
-    s.max_deviation_from_surface = std::max(s.max_deviation_from_surface, std::abs(t - surface));
-    s.boundary_curvature += pi - t;
+    if(!is_border(first, tm) || walked[get(him, first)]) continue;
+    Boundary_loop_angles loop;
+    for(auto h : CGAL::halfedges_around_face(first, tm))
+    {
+      walked[get(him, h)] = 1;
+      // The border halfedge h runs against the surface-on-the-left walk; the boundary edge
+      // that arrives at v = source(h) in that walk is edge(h), the one leaving it is edge(prev(h)).
+      const auto v = source(h, tm);
+      const double a_in = get(alpha, edge(h, tm)), a_out = get(alpha, edge(prev(h, tm), tm));
+      const double surface = internal::surface_angle_sum(v, tm, vpm);
+      const double t = boundary_interior_angle(a_in, a_out, surface);
+      put(theta, v, t);
+      ++loop.vertices;
+      s.min_angle = std::min(s.min_angle, t);
+      s.max_angle = std::max(s.max_angle, t);
+      sum += t;
+      s.max_deviation_from_surface = std::max(s.max_deviation_from_surface, std::abs(t - surface));
+      loop.boundary_curvature += pi - t;
+    }
+    loop.boundary_curvature_over_pi = int(std::lround(loop.boundary_curvature / pi));
+    s.boundary_vertices += loop.vertices;
+    s.boundary_curvature += loop.boundary_curvature;
+    s.boundary_curvature_over_pi += loop.boundary_curvature_over_pi;
+    s.loops.push_back(loop);
   }
+  if(s.boundary_vertices == 0) s.min_angle = s.max_angle = 0;
   s.mean_angle = s.boundary_vertices ? sum / double(s.boundary_vertices) : 0;
-  s.boundary_curvature_over_pi = int(std::lround(s.boundary_curvature / pi));
   s.euler_characteristic = int((long long)num_vertices(tm) - (long long)num_edges(tm) + (long long)num_faces(tm));
   s.required_cone_curvature_over_pi = 2 * s.euler_characteristic - s.boundary_curvature_over_pi;
   return s;
@@ -281,8 +312,21 @@ Gauss_bonnet_balance check_gauss_bonnet(const Boundary_angles_summary& boundary,
   if(b.cone_curvature_over_pi != b.required_cone_curvature_over_pi)
   {
     std::ostringstream s;
-    s << "Gauss-Bonnet fails: the boundary angles turn by " << boundary.boundary_curvature_over_pi
-      << " pi, so the cones must add up to a curvature of " << b.required_cone_curvature_over_pi << " pi, but the "
+    s << "Gauss-Bonnet fails: ";
+    if(boundary.loops.empty())
+      s << "on a closed surface of Euler characteristic " << boundary.euler_characteristic;
+    else
+    {
+      s << "the boundary angles turn by " << boundary.boundary_curvature_over_pi << " pi";
+      if(boundary.loops.size() > 1)
+      {
+        s << " (";
+        for(std::size_t k = 0; k < boundary.loops.size(); ++k)
+          s << (k ? ", " : "") << boundary.loops[k].boundary_curvature_over_pi;
+        s << " pi on its " << boundary.loops.size() << " loops; Euler characteristic " << boundary.euler_characteristic << ")";
+      }
+    }
+    s << ", so the cones must add up to a curvature of " << b.required_cone_curvature_over_pi << " pi, but the "
       << cones.size() << " cone" << (cones.size() == 1 ? "" : "s") << " given add up to " << b.cone_curvature_over_pi
       << " pi (residual " << b.residual / pi << " pi)";
     throw Gauss_bonnet_error(s.str());

@@ -19,7 +19,9 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/graph/Euler_operations.h>
+#include <CGAL/convex_hull_3.h>
 
 #include <Eigen/Dense>
 
@@ -102,6 +104,7 @@ inline Jet exp(const Jet& a)
   double e = std::exp(a.v);
   return chain(a, e, e, e);
 }
+inline Jet log(const Jet& a) { return chain(a, std::log(a.v), 1 / a.v, -1 / (a.v * a.v)); }
 inline Jet sinh(const Jet& a) { return chain(a, std::sinh(a.v), std::cosh(a.v), std::sinh(a.v)); }
 inline Jet cosh(const Jet& a) { return chain(a, std::cosh(a.v), std::sinh(a.v), std::cosh(a.v)); }
 inline Jet sqrt(const Jet& a)
@@ -198,23 +201,31 @@ inline Principal_frame principal_frame(const Chart_point& c)
 // Domains and surfaces.
 // ---------------------------------------------------------------------------------------
 
-/// A closed, counterclockwise boundary curve of a planar parameter domain. A polygon keeps
-/// its corners as mesh vertices; a smooth curve is given densely and resampled freely.
+/// A closed, counterclockwise boundary curve of a planar parameter domain, with holes inside
+/// it (smooth closed curves, either orientation). A polygon keeps its corners as mesh
+/// vertices; a smooth curve is given densely and resampled freely.
 struct Domain
 {
   std::vector<Vec2> boundary;
   bool polygon = false;
+  std::vector<std::vector<Vec2>> holes;
 
-  static Domain disk(Vec2 c, double rs, double rt = -1)
+  static std::vector<Vec2> ellipse(Vec2 c, double rs, double rt)
   {
-    if(rt < 0) rt = rs;
-    Domain d;
+    std::vector<Vec2> curve;
     const int n = 2048;
     for(int i = 0; i < n; ++i)
     {
-      double a = 2 * pi * i / n;
-      d.boundary.push_back(c + Vec2(rs * std::cos(a), rt * std::sin(a)));
+      const double a = 2 * pi * i / n;
+      curve.push_back(c + Vec2(rs * std::cos(a), rt * std::sin(a)));
     }
+    return curve;
+  }
+
+  static Domain disk(Vec2 c, double rs, double rt = -1)
+  {
+    Domain d;
+    d.boundary = ellipse(c, rs, rt < 0 ? rs : rt);
     return d;
   }
   static Domain from_polygon(std::vector<Vec2> corners)
@@ -236,17 +247,20 @@ struct Domain
     }
     return d;
   }
+  static bool inside(const std::vector<Vec2>& curve, const Vec2& p)
+  {
+    bool in = false;
+    for(std::size_t i = 0, j = curve.size() - 1; i < curve.size(); j = i++)
+    {
+      const Vec2 &a = curve[i], &b = curve[j];
+      if((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
+        in = !in;
+    }
+    return in;
+  }
   bool contains(const Vec2& p) const
   {
-    bool inside = false;
-    for(std::size_t i = 0, j = boundary.size() - 1; i < boundary.size(); j = i++)
-    {
-      const Vec2 &a = boundary[i], &b = boundary[j];
-      if((a.y() > p.y()) != (b.y() > p.y()) &&
-         p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
-        inside = !inside;
-    }
-    return inside;
+    return inside(boundary, p) && std::none_of(holes.begin(), holes.end(), [&](const auto& h) { return inside(h, p); });
   }
 };
 
@@ -343,7 +357,8 @@ inline Jet3 capsule_chart(const Jet& s, const Jet& t)
 /// field with lemons and stars over a non-convex footprint: roof. Nearly umbilic: the
 /// near-sphere, an ellipsoid cap of semi-axes 1.06, 1, 0.95. Umbilic everywhere: the
 /// sphere-cap, z >= 0.35 of the unit sphere. Umbilic in part: the capsule, a hemisphere on a
-/// cylinder wall of height 1.5.
+/// cylinder wall of height 1.5. With holes: catenoid-band (an annulus between two parallels),
+/// enneper-holes (two holes), roof-openings (the roof with two skylights).
 inline Surface make_surface(const std::string& name)
 {
   Surface S;
@@ -416,7 +431,26 @@ inline Surface make_surface(const std::string& name)
     S.umbilic_region = [](const Vec2& p) { return p.norm() < 1; };
     S.continued_dmax = [](const Vec2& p) { return Vec3(-p.y(), p.x(), 0).normalized(); };
   }
-  else if(name == "roof")
+  else if(name == "catenoid-band")
+  {
+    // The catenoid between the parallels s = -0.7 and s = 0.7, charted by w = exp(s + it):
+    // conformal, and the boundary circles are curvature lines (the chart is not curvature-line).
+    S.chart = [](const Jet& x, const Jet& y) {
+      const Jet q = x * x + y * y, stretch = 0.5 * (1.0 + inverse(q));
+      return Jet3{stretch * x, stretch * y, 0.5 * log(q)};
+    };
+    S.domain = Domain::disk(Vec2(0, 0), std::exp(0.7));
+    S.domain.holes.push_back(Domain::ellipse(Vec2(0, 0), std::exp(-0.7), std::exp(-0.7)));
+  }
+  else if(name == "enneper-holes")
+  {
+    S.isothermic = true;
+    S.chart = enneper_chart;
+    S.domain = Domain::disk(Vec2(0, 0), 1.2);
+    S.domain.holes.push_back(Domain::ellipse(Vec2(-0.45, 0.35), 0.22, 0.16));
+    S.domain.holes.push_back(Domain::ellipse(Vec2(0.5, -0.3), 0.18, 0.25));
+  }
+  else if(name == "roof" || name == "roof-openings")
   {
     S.chart = [](const Jet& x, const Jet& y) { return graph_chart(x, y, roof_height); };
     // A bean-shaped footprint whose long sides are pulled in at the waist (non-convex).
@@ -426,6 +460,12 @@ inline Surface make_surface(const std::string& name)
       const double a = 2 * pi * i / n, x = 1.85 * std::cos(a);
       const double y = 1.05 * std::sin(a) * (1.0 - 0.3 * std::exp(-2.0 * x * x));
       S.domain.boundary.push_back(Vec2(x, y));
+    }
+    if(name == "roof-openings")
+    {
+      // Two skylights between the lemons (on the y axis) and the stars (x = -1.2, 1.2).
+      S.domain.holes.push_back(Domain::ellipse(Vec2(-0.62, 0.3), 0.16, 0.12));
+      S.domain.holes.push_back(Domain::ellipse(Vec2(0.62, -0.3), 0.16, 0.12));
     }
   }
   else
@@ -583,8 +623,9 @@ inline double area_scale(const Surface& S, const Vec2& p)
   return c.Xs.cross(c.Xt).norm();
 }
 
-// Boundary samples at roughly constant surface spacing h; polygon corners are kept.
-inline std::vector<Vec2> sample_boundary(const Surface& S, double h)
+// Boundary samples at roughly constant surface spacing h, one closed chain per boundary
+// curve (the outer one first, then the holes); polygon corners are kept.
+inline std::vector<std::vector<Vec2>> sample_boundary(const Surface& S, double h)
 {
   const auto& B = S.domain.boundary;
   std::vector<Vec2> out;
@@ -629,7 +670,14 @@ inline std::vector<Vec2> sample_boundary(const Surface& S, double h)
   }
   else
     resample(B, true);
-  return out;
+  std::vector<std::vector<Vec2>> loops{out};
+  for(const auto& hole : S.domain.holes)
+  {
+    out.clear();
+    resample(hole, true);
+    loops.push_back(out);
+  }
+  return loops;
 }
 
 } // namespace internal
@@ -700,8 +748,9 @@ inline Reference_mesh make_reference_mesh(const Surface& S, int target_vertices,
       pts.push_back(p);
       rad.push_back(r);
     };
-    const std::vector<Vec2> boundary = internal::sample_boundary(S, h);
-    for(const Vec2& p : boundary) add(p, radius(p));
+    const std::vector<std::vector<Vec2>> loops = internal::sample_boundary(S, h);
+    for(const auto& loop : loops)
+      for(const Vec2& p : loop) add(p, radius(p));
     const std::size_t nb = pts.size();
     const std::size_t candidates = std::size_t(40) * target_vertices;
     for(std::size_t c = 0; c < candidates; ++c)
@@ -720,7 +769,13 @@ inline Reference_mesh make_reference_mesh(const Surface& S, int target_vertices,
       v->info() = int(i);
       bv.push_back(v);
     }
-    for(std::size_t i = 0; i < nb; ++i) cdt.insert_constraint(bv[i], bv[(i + 1) % nb]);
+    std::size_t first = 0;
+    for(const auto& loop : loops)
+    {
+      for(std::size_t k = 0; k < loop.size(); ++k)
+        cdt.insert_constraint(bv[first + k], bv[first + (k + 1) % loop.size()]);
+      first += loop.size();
+    }
     for(std::size_t i = nb; i < pts.size(); ++i)
       cdt.insert(K::Point_2(pts[i].x(), pts[i].y()))->info() = int(i);
 
@@ -824,6 +879,132 @@ inline Reference_mesh make_reference_mesh(const std::string& name, int target_ve
   Reference_mesh m = make_reference_mesh(make_surface(name), target_vertices, seed);
   if(noise > 0) add_normal_noise(m, noise, seed + 1000);
   return m;
+}
+
+/// The exact principal frame of the ellipsoid with semi-axes `axes` at the point of it
+/// nearest along the ray from the centre through `q`, outward normal.
+inline Principal_frame ellipsoid_frame(const Vec3& axes, const Vec3& q)
+{
+  const Vec3 p = q / axes.cwiseInverse().cwiseProduct(q).norm();
+  // The shape operator -P H P / |grad F| on the tangent plane, H the Hessian of F.
+  const Vec3 gradient = 2 * axes.cwiseInverse().cwiseAbs2().cwiseProduct(p);
+  const Vec3 n = gradient.normalized();
+  const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - n * n.transpose();
+  const Eigen::Matrix3d B = -P * Eigen::Matrix3d(2 * axes.cwiseInverse().cwiseAbs2().asDiagonal()) * P / gradient.norm();
+  const Vec3 e1 = n.unitOrthogonal(), e2 = n.cross(e1);
+  Eigen::Matrix2d B2;
+  B2 << e1.dot(B * e1), e1.dot(B * e2), e2.dot(B * e1), e2.dot(B * e2);
+  const double mean = 0.5 * B2.trace(), rad = std::hypot(0.5 * (B2(0, 0) - B2(1, 1)), B2(0, 1));
+  const double phi = 0.5 * std::atan2(B2(0, 1), 0.5 * (B2(0, 0) - B2(1, 1)));
+  Principal_frame f;
+  f.kmax = mean + rad;
+  f.kmin = mean - rad;
+  f.dmax = std::cos(phi) * e1 + std::sin(phi) * e2;
+  f.normal = n;
+  f.dmin = f.dmax.cross(n);
+  return f;
+}
+
+/// A closed triaxial ellipsoid x^2/a^2 + y^2/b^2 + z^2/c^2 = 1 (a > b > c, or a sphere when
+/// they are equal), irregularly triangulated with about `target_vertices` vertices: Poisson-disk
+/// points at roughly uniform surface spacing, connected as the convex hull of their images on
+/// the unit sphere (a Delaunay triangulation of the sphere), triangles oriented outwards. The
+/// exact frames at every vertex, and its four umbilics (index +1/2) in the plane y = 0.
+inline Reference_mesh make_closed_ellipsoid_mesh(double a, double b, double c, int target_vertices, unsigned seed = 1)
+{
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  const Vec3 axes(a, b, c);
+  auto stretch = [&](const Vec3& u) { return axes.cwiseProduct(u); };
+  // The area of the ellipsoid over that of the sphere at u, up to a constant.
+  auto area_ratio = [&](const Vec3& u) { return axes.cwiseInverse().cwiseProduct(u).norm(); };
+  const double max_ratio = 1 / std::min({a, b, c});
+  double area = 0;
+  {
+    std::mt19937_64 rng(seed + 17);
+    std::normal_distribution<double> normal;
+    const int samples = 200000;
+    for(int k = 0; k < samples; ++k)
+      area += area_ratio(Vec3(normal(rng), normal(rng), normal(rng)).normalized());
+    area *= 4 * pi * a * b * c / samples;
+  }
+  Reference_mesh mesh;
+  double h = std::sqrt(area / (0.70 * target_vertices));
+  std::vector<Vec3> sphere;
+  for(int attempt = 0; attempt < 3; ++attempt)
+  {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> normal;
+    std::uniform_real_distribution<double> uni(0, 1);
+    std::map<std::array<long long, 3>, std::vector<int>> grid;
+    auto key = [&](const Vec3& p) {
+      return std::array<long long, 3>{(long long)std::floor(p.x() / h), (long long)std::floor(p.y() / h),
+                                      (long long)std::floor(p.z() / h)};
+    };
+    sphere.clear();
+    std::vector<Vec3> points;
+    for(std::size_t k = 0, candidates = std::size_t(40) * target_vertices; k < candidates; ++k)
+    {
+      const Vec3 u = Vec3(normal(rng), normal(rng), normal(rng)).normalized();
+      if(uni(rng) * max_ratio > area_ratio(u)) continue;
+      const Vec3 p = stretch(u);
+      const auto cell = key(p);
+      bool free = true;
+      for(long long i = -1; i <= 1 && free; ++i)
+        for(long long j = -1; j <= 1 && free; ++j)
+          for(long long l = -1; l <= 1 && free; ++l)
+          {
+            const auto it = grid.find({cell[0] + i, cell[1] + j, cell[2] + l});
+            if(it == grid.end()) continue;
+            for(int q : it->second)
+              if((points[std::size_t(q)] - p).norm() < h) free = false;
+          }
+      if(!free) continue;
+      grid[cell].push_back(int(points.size()));
+      points.push_back(p);
+      sphere.push_back(u);
+    }
+    const double ratio = double(sphere.size()) / target_vertices;
+    if(std::abs(ratio - 1) < 0.04) break;
+    h *= std::sqrt(ratio);
+  }
+
+  std::vector<K::Point_3> hull_points;
+  for(const Vec3& u : sphere) hull_points.emplace_back(u.x(), u.y(), u.z());
+  CGAL::Surface_mesh<K::Point_3> hull;
+  CGAL::convex_hull_3(hull_points.begin(), hull_points.end(), hull);
+  std::map<std::array<double, 3>, int> index;
+  for(std::size_t i = 0; i < sphere.size(); ++i) index[{sphere[i].x(), sphere[i].y(), sphere[i].z()}] = int(i);
+  mesh.name = "closed-ellipsoid";
+  mesh.points.resize(sphere.size());
+  for(auto f : hull.faces())
+  {
+    std::array<int, 3> t;
+    int k = 0;
+    for(auto v : CGAL::vertices_around_face(hull.halfedge(f), hull))
+    {
+      const auto& q = hull.point(v);
+      t[std::size_t(k++)] = index.at({q.x(), q.y(), q.z()});
+    }
+    mesh.triangles.push_back(t);
+  }
+  const bool sphere_only = a == b && b == c;
+  for(std::size_t i = 0; i < sphere.size(); ++i)
+  {
+    const Vec3 p = stretch(sphere[i]);
+    mesh.points[i] = p;
+    Principal_frame f = ellipsoid_frame(axes, p);
+    mesh.frames.push_back(f);
+    mesh.umbilic.push_back(sphere_only ? 1 : 0);
+  }
+  if(!sphere_only)
+    for(double sx : {-1.0, 1.0})
+      for(double sz : {-1.0, 1.0})
+      {
+        const Vec3 p(sx * a * std::sqrt((a * a - b * b) / (a * a - c * c)), 0,
+                     sz * c * std::sqrt((b * b - c * c) / (a * a - c * c)));
+        mesh.umbilics.push_back({Vec2::Zero(), p, 1});
+      }
+  return mesh;
 }
 
 /// Copies the mesh into any CGAL `MutableFaceGraph` with a vertex point map; the vertex

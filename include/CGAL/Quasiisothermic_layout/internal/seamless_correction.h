@@ -361,11 +361,25 @@ private:
       Gamma.block<2, 2>(Eigen::Index(2 * k), 0) = fixed_.targets[k]->gamma;
       h0.segment<2>(Eigen::Index(2 * k)) = Vec(base_value_[c[2 * k]], base_value_[c[2 * k + 1]]) - fixed_.values[k];
     }
-    const Eigen::MatrixXd S_inverse = S.completeOrthogonalDecomposition().pseudoInverse();
+    const Eigen::MatrixXd S_inverse = pseudo_inverse(S);
     const Eigen::Matrix2d normal = Gamma.transpose() * S_inverse * Gamma;
     fixed_.shift = -normal.completeOrthogonalDecomposition().solve(Gamma.transpose() * S_inverse * h0);
     const Eigen::VectorXd h = h0 + Gamma * fixed_.shift;
     fixed_.multipliers = S_inverse * h;
+  }
+
+  // The pseudo-inverse of a Schur complement (symmetric, positive semidefinite), whose null
+  // space is that of the relations between the targets. Its rank is decided at a fixed
+  // relative threshold, far above the round-off of the responses, so that the same
+  // relations are found whatever the order of the sums in the factorization.
+  static Eigen::MatrixXd pseudo_inverse(const Eigen::MatrixXd& S)
+  {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(0.5 * (S + S.transpose()));
+    const Eigen::VectorXd& lambda = eigen.eigenvalues();
+    const double threshold = 1e-8 * std::max(lambda.cwiseAbs().maxCoeff(), 1e-300);
+    Eigen::VectorXd inverse(lambda.size());
+    for(Eigen::Index i = 0; i < lambda.size(); ++i) inverse[i] = lambda[i] > threshold ? 1 / lambda[i] : 0;
+    return eigen.eigenvectors() * inverse.asDiagonal() * eigen.eigenvectors().transpose();
   }
 
   // The value of a target component with the fixed targets, before the translation.
@@ -414,9 +428,14 @@ private:
     Eigen::VectorXd current(m);
     for(Eigen::Index j = 0; j < m; ++j) current[j] = base_value_[c[std::size_t(j)]];
     for(std::size_t k = 0; k < nc; ++k) Gamma.block<2, 2>(Eigen::Index(2 * k), 0) = cones[k].gamma;
-    const Eigen::MatrixXd S_inverse = S.completeOrthogonalDecomposition().pseudoInverse();
+    const Eigen::MatrixXd S_inverse = pseudo_inverse(S);
     const Eigen::Matrix2d normal = Gamma.transpose() * S_inverse * Gamma;
     const auto normal_solver = normal.completeOrthogonalDecomposition();
+    // Where the cones are not independent (on a closed surface the transitions around all
+    // of them compose to the identity, a linear relation between their positions), S is
+    // singular and a combination off its range cannot be reached.
+    const Eigen::MatrixXd off_range = Eigen::MatrixXd::Identity(m, m) - S * S_inverse;
+    bool feasible = false;
     // Combinations of equal energy (with a single cone, the free translation makes every
     // candidate cost the same) are decided by the least squared distance of the cones to
     // their points, not by round-off: the choice does not depend on the scale of the mesh.
@@ -436,6 +455,8 @@ private:
       double distance = 0;
       for(std::size_t i = 0; i < nc; ++i) distance += h.segment<2>(Eigen::Index(2 * i)).squaredNorm();
       h += Gamma * Vec(-normal_solver.solve(Gamma.transpose() * S_inverse * h));
+      if((off_range * h).norm() > 1e-6 * std::max(1.0, h.norm())) continue;
+      feasible = true;
       const double energy = h.dot(S_inverse * h);
       const double tie = 1e-9 * std::max(1.0, best_energy);
       if(energy < best_energy - tie || (energy <= best_energy + tie && distance < best_distance))
@@ -445,6 +466,7 @@ private:
         best_choice = choice;
       }
     }
+    if(!feasible) return round_cones_greedily(cones);
     for(std::size_t i = 0; i < nc; ++i) add_fixed(cones[i], candidates[i][best_choice[i]]);
     settle();
   }

@@ -7,6 +7,7 @@
 #ifndef CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_SURFACE_TOPOLOGY_H
 #define CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_SURFACE_TOPOLOGY_H
 
+#include <CGAL/Quasiisothermic_layout/Surface_topology.h>
 #include <CGAL/Quasiisothermic_layout/internal/Indexed_triangle_mesh.h>
 #include <CGAL/Quasiisothermic_layout/internal/Union_find.h>
 
@@ -18,15 +19,6 @@
 namespace CGAL {
 namespace Quasiisothermic_layout {
 namespace internal {
-
-struct Surface_topology
-{
-  std::size_t components = 0;     ///< connected components of faces (across edges)
-  std::size_t boundary_loops = 0; ///< closed chains of border edges
-  long long euler_characteristic = 0;
-  /// of a connected orientable surface: (2 - loops - chi) / 2
-  long long genus = 0;
-};
 
 inline Surface_topology surface_topology(const Indexed_triangle_mesh& mesh)
 {
@@ -53,19 +45,22 @@ inline Surface_topology surface_topology(const Indexed_triangle_mesh& mesh)
   return t;
 }
 
-/// Throws std::invalid_argument unless `mesh` is a connected triangulated surface with one
-/// boundary loop and genus 0 (a topological disk); the message names what was found.
-inline void check_triangulated_disk(const Indexed_triangle_mesh& mesh)
+/// Throws std::invalid_argument unless `mesh` is a connected triangulated surface of genus 0
+/// (a sphere with any number of holes: a disk, an annulus, a closed surface); the message
+/// names what was found. Returns the topology.
+inline Surface_topology check_genus_zero_surface(const Indexed_triangle_mesh& mesh)
 {
   if(mesh.number_of_faces() == 0) throw std::invalid_argument("the mesh has no faces");
   const Surface_topology t = surface_topology(mesh);
   if(t.components != 1)
     throw std::invalid_argument("the mesh has " + std::to_string(t.components) +
-                                " connected components; the layout needs one disk");
-  if(t.boundary_loops != 1 || t.genus != 0)
-    throw std::invalid_argument("the mesh is not a disk: " + std::to_string(t.boundary_loops) + " boundary loop" +
-                                (t.boundary_loops == 1 ? "" : "s") + ", genus " + std::to_string(t.genus) +
-                                "; the layout needs one boundary loop and genus 0");
+                                " connected components; the layout takes one at a time");
+  if(t.genus != 0)
+    throw std::invalid_argument("the mesh has genus " + std::to_string(t.genus) + " (" + std::to_string(t.boundary_loops) +
+                                " boundary loop" + (t.boundary_loops == 1 ? "" : "s") +
+                                ", Euler characteristic " + std::to_string(t.euler_characteristic) +
+                                "); the layout takes surfaces of genus 0");
+  return t;
 }
 
 } // namespace internal
