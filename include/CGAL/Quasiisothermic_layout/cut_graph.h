@@ -14,8 +14,8 @@
 
 #include <boost/graph/graph_traits.hpp>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <functional>
 #include <limits>
