@@ -53,9 +53,26 @@ void check_accepted(const qiso::Input_mesh& input)
     ++loops;
     for(auto g : CGAL::halfedges_around_face(h, m)) seen[g] = 1;
   }
-  if(loops != 1) finding("one boundary loop");
   const long long chi = (long long)m.number_of_vertices() - (long long)m.number_of_edges() + (long long)m.number_of_faces();
-  if(chi != 1) finding("Euler characteristic 1");
+  if(chi != 2 - (long long)loops) finding("genus 0 (Euler characteristic 2 - boundary loops)");
+  std::vector<char> reached(m.number_of_faces(), 0);
+  std::vector<qiso::Mesh::Face_index> stack{*faces(m).first};
+  reached[stack.back()] = 1;
+  std::size_t count = 1;
+  while(!stack.empty())
+  {
+    const auto f = stack.back();
+    stack.pop_back();
+    for(auto h : CGAL::halfedges_around_face(m.halfedge(f), m))
+    {
+      const auto g = m.face(m.opposite(h));
+      if(g == qiso::Mesh::null_face() || reached[g]) continue;
+      reached[g] = 1;
+      ++count;
+      stack.push_back(g);
+    }
+  }
+  if(count != m.number_of_faces()) finding("one connected component");
   for(auto v : vertices(m))
   {
     const auto& p = m.point(v);
