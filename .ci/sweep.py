@@ -100,6 +100,22 @@ PLY_TYPES = {"char": "b", "int8": "b", "uchar": "B", "uint8": "B", "short": "h",
              "float": "f", "float32": "f", "double": "d", "float64": "d"}
 
 
+def read_stl(data):
+    """The facets' corners as points (qiso's merge of coincident corners is the exact-duplicate merge)."""
+    points = []
+    if data.lstrip().lower().startswith(b"solid") and b"facet" in data[:1000].lower():
+        words = data.decode("latin-1").split()
+        for i, w in enumerate(words):
+            if w.lower() == "vertex":
+                points.append(tuple(float(x) for x in words[i + 1:i + 4]))
+    else:
+        count = struct.unpack("<I", data[80:84])[0]
+        for f in range(count):
+            values = struct.unpack("<12f", data[84 + 50 * f:84 + 50 * f + 48])
+            points += [tuple(values[3 + 3 * c:6 + 3 * c]) for c in range(3)]
+    return points, [[3 * f, 3 * f + 1, 3 * f + 2] for f in range(len(points) // 3)]
+
+
 def read_ply(data):
     end = data.index(b"end_header")
     end = data.index(b"\n", end) + 1
@@ -157,14 +173,15 @@ def read_ply(data):
 def topology(path):
     """('disk', 'genus 0, B boundary loops' or why the mesh is neither, file vertices, file faces)."""
     verdict, points, faces = topology_of_file(path)
-    return verdict, len(points), len(faces)
+    # An STL file's vertices, for qiso, are its distinct corner points.
+    return verdict, len(set(points)) if path.lower().endswith(".stl") else len(points), len(faces)
 
 
 def topology_of_file(path):
     data = open(path, "rb").read()
     ext = path.rsplit(".", 1)[-1].lower()
     try:
-        points, faces = {"off": read_off, "obj": read_obj, "ply": read_ply}[ext](data)
+        points, faces = {"off": read_off, "obj": read_obj, "ply": read_ply, "stl": read_stl}[ext](data)
     except Exception as e:  # a file these minimal readers cannot take
         return "unreadable here (%s)" % type(e).__name__, [], []
     if not points or not faces:
@@ -186,9 +203,11 @@ def topology_of_file(path):
             g.pop()
         if len(g) >= 3:
             soup.append(g)
+    # qiso's repairs: vertices of no face are left out, non-manifold vertices split.
     used = {v for f in soup for v in f}
+    repairs = []
     if len(used) != len(set(rep)):
-        return "unreferenced vertices", points, faces
+        repairs.append("%d unreferenced" % (len(set(rep)) - len(used)))
     edge_faces = defaultdict(list)
     for i, f in enumerate(soup):
         if len(set(f)) != len(f):
@@ -198,11 +217,13 @@ def topology_of_file(path):
             edge_faces[(min(a, b), max(a, b))].append(i)
     if any(len(x) > 2 for x in edge_faces.values()):
         return "non-manifold edge", points, faces
-    # Vertex fans: the link of each vertex must be connected.
+    # Vertex fans: one vertex per connected part of the link of each vertex.
     links = defaultdict(list)
-    for f in soup:
+    for i, f in enumerate(soup):
         for k in range(len(f)):
-            links[f[k]].append((f[k - 1], f[(k + 1) % len(f)]))
+            links[f[k]].append((f[k - 1], f[(k + 1) % len(f)], i, k))
+    fan_of_corner = {}
+    split = 0
     for v, corners in links.items():
         parent = {}
 
@@ -210,10 +231,22 @@ def topology_of_file(path):
             while parent.setdefault(x, x) != x:
                 x = parent[x]
             return x
-        for a, b in corners:
+        for a, b, _, _ in corners:
             parent[find(a)] = find(b)
-        if len({find(x) for c in corners for x in c}) > 1:
-            return "non-manifold vertex", points, faces
+        fans = {find(a) for a, _, _, _ in corners}
+        split += len(fans) > 1
+        for a, _, i, k in corners:
+            fan_of_corner[(i, k)] = (v, find(a))
+    if split:
+        repairs.append("%d split" % split)
+        soup = [[fan_of_corner[(i, k)] for k in range(len(f))] for i, f in enumerate(soup)]
+        used = {v for f in soup for v in f}
+        edge_faces = defaultdict(list)
+        for i, f in enumerate(soup):
+            for k in range(len(f)):
+                a, b = f[k], f[(k + 1) % len(f)]
+                edge_faces[(min(a, b), max(a, b))].append(i)
+    repaired = " (%s)" % ", ".join(repairs) if repairs else ""
     # Components over faces.
     parent = list(range(len(soup)))
 
@@ -239,12 +272,12 @@ def topology_of_file(path):
     loops = len({broot(a) for e in boundary for a in e})
     chi = len(used) - len(edge_faces) + len(soup)
     if components != 1:
-        return "%d components" % components, points, faces
+        return "%d components%s" % (components, repaired), points, faces
     if loops == 1 and chi == 1:
-        return "disk", points, faces
+        return "disk" + repaired, points, faces
     if chi == 2 - loops:
-        return "genus 0, %d boundary loops" % loops, points, faces
-    return "%d boundary loops, Euler characteristic %d" % (loops, chi), points, faces
+        return "genus 0, %d boundary loops%s" % (loops, repaired), points, faces
+    return "%d boundary loops, Euler characteristic %d%s" % (loops, chi, repaired), points, faces
 
 
 # ---------------------------------------------------------------------------------------
@@ -366,7 +399,7 @@ def main():
     if os.path.exists(args.cgal_data):
         with tarfile.open(args.cgal_data) as tar:
             members = [m for m in tar.getmembers() if m.isfile() and m.name.startswith("data/meshes/") and
-                       m.name.lower().rsplit(".", 1)[-1] in ("off", "obj", "ply")]
+                       m.name.lower().rsplit(".", 1)[-1] in ("off", "obj", "ply", "stl")]
             tar.extractall(work, members=members)
         meshes += [("cgal", os.path.join(work, m.name)) for m in sorted(members, key=lambda m: m.name)]
     else:
@@ -378,7 +411,7 @@ def main():
     classified = [(source, path) + topology(path) for source, path in meshes]
     # Disks first, so that the time budget goes to them, then the other surfaces of genus 0,
     # the smaller first.
-    classified.sort(key=lambda m: (m[2] != "disk", not m[2].startswith("genus 0"), m[0] != "shared",
+    classified.sort(key=lambda m: (not m[2].startswith("disk"), not m[2].startswith("genus 0"), m[0] != "shared",
                                    m[4] if m[2].startswith("genus 0") else 0, m[1]))
     genus_zero_through = genus_zero = 0
     start = time.time()
@@ -428,7 +461,7 @@ def main():
             verdict = "FAILED: " + err
         elif rc < 0 or rc > 2:
             verdict = "FAILED: exit %d (crash) %s" % (rc, err.strip()[-200:])
-        elif rc == 0 and topo != "disk" and not topo.startswith("genus 0"):
+        elif rc == 0 and not topo.startswith("disk") and not topo.startswith("genus 0"):
             verdict = "FAILED: accepted a mesh that is not of genus 0 (%s)" % topo
         elif rc == 0 and problems:
             verdict = "FAILED: " + "; ".join(problems)
@@ -436,7 +469,7 @@ def main():
             verdict = "ok: " + ",".join(stages) + ("; " + figures if figures else "")
         elif err.count("\n") != 1 or not err.startswith("qiso: error: ") or os.path.exists(out):
             verdict = "FAILED: refusal is not one clean line: %r" % err[:200]
-        elif topo == "disk" and not any(w in err for w in ACCEPTED_REFUSALS):
+        elif topo.startswith("disk") and not any(w in err for w in ACCEPTED_REFUSALS):
             verdict = "FAILED: refused a disk: " + err.strip()[13:].replace(path, name)
         else:
             verdict = "refused: " + err.strip()[13:].replace("'" + path + "'", "").lstrip(": ")[:100]

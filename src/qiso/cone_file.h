@@ -38,8 +38,9 @@ inline bool is_integer_token(const std::string& t, bool allow_sign)
 } // namespace internal
 
 /// Reads the cone file at `path` for the mesh of `input`. Refuses, naming the line:
-/// malformed lines, non-integer curvatures, vertices out of range or on the boundary, a
-/// vertex given twice, curvature 0 (no cone) or above 1 (a cone angle must stay positive).
+/// malformed lines, non-integer curvatures, vertices out of range, of no face, split at a
+/// non-manifold point or on the boundary, a vertex given twice, curvature 0 (no cone) or
+/// above 1 (a cone angle must stay positive).
 inline std::vector<Mesh_cone> read_cone_file(const std::string& path, const Input_mesh& input)
 {
   std::ifstream in(path);
@@ -67,6 +68,11 @@ inline std::vector<Mesh_cone> read_cone_file(const std::string& path, const Inpu
     if(file_vertex >= input.file_vertices)
       throw Input_error(where + "vertex " + tokens[0] + " is out of range (the mesh has " +
                         std::to_string(input.file_vertices) + " vertices)");
+    if(!input.has_mesh_vertex(file_vertex))
+      throw Input_error(where + "vertex " + tokens[0] + " belongs to no face of the mesh (it was left out)");
+    if(const std::size_t copies = input.mesh_vertex_count(file_vertex); copies > 1)
+      throw Input_error(where + "vertex " + tokens[0] + " is non-manifold and was split into " +
+                        std::to_string(copies) + " vertices; a cone there is ambiguous");
     const Mesh::Vertex_index v = input.vertex_of_file_vertex(file_vertex);
     const std::size_t vertex = std::size_t(v);
     if(input.mesh.is_border(v, false))

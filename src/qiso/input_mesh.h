@@ -2,24 +2,29 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
 // Reading and checking qiso's input. Plain ASCII OFF (one record per line, nothing else)
-// is parsed in one pass; every other OFF, OBJ and PLY is read by CGAL's readers after a
-// pre-scan of the file that mirrors their record structure and bounds every count they
-// allocate from (header counts, per-face vertex counts, PLY list lengths) by what the
-// file can hold. The polygon soup is then repaired where the repair is unambiguous and
-// checked for everything the method needs (finite coordinates, valid indices, a
-// manifold, orientable, connected surface of genus 0). Every refusal is an Input_error whose message
-// names what was found and where.
+// is parsed in one pass, STL (ASCII or binary) by qiso's own reader; every other OFF, OBJ
+// and PLY is read by CGAL's readers after a pre-scan of the file that mirrors their record
+// structure and bounds every count they allocate from (header counts, per-face vertex
+// counts, PLY list lengths) by what the file can hold. The polygon soup is then repaired
+// where the repair is unambiguous and checked for everything the method needs (finite
+// coordinates, valid indices, manifold edges, an orientable, connected surface of genus 0).
+// Every refusal is an Input_error whose message names what was found and where.
 //
 // Accepted repairs, each counted in Input_repairs:
+// - the corners of STL facets at exactly the same position become one vertex; the file's
+//   vertices of an STL file are these points, in the order of their first occurrence;
 // - exact duplicate vertices (bitwise equal coordinates) are merged into the first of
 //   them; faces that collapse to fewer than three vertices by the merge are dropped;
+// - vertices that belong to no face are left out of the mesh (the outputs in file order
+//   keep their line, with zero curvatures and no direction);
+// - a non-manifold vertex, whose faces form several fans meeting only there, becomes one
+//   vertex per fan (as CGAL::Polygon_mesh_processing::duplicate_non_manifold_vertices()
+//   does), the copies appended to the mesh's vertices;
 // - inconsistently oriented faces are flipped (CGAL::Polygon_mesh_processing::
 //   orient_polygon_soup), keeping the orientation of the majority of the faces;
 // - polygons with more than three sides are triangulated;
 // - zero-area triangles are repaired by CGAL's degenerate-face removal (edge flips,
 //   removal of boundary caps) when that keeps every vertex and the topology.
-// Vertices that belong to no face are refused: the outputs list the file's vertices in
-// file order, and such a vertex would have no values there.
 
 #ifndef QISO_INPUT_MESH_H
 #define QISO_INPUT_MESH_H
@@ -45,6 +50,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -76,8 +82,12 @@ struct Input_limits
 /// What read_input_mesh() repaired.
 struct Input_repairs
 {
+  std::size_t merged_stl_corners = 0;     // STL facet corners at the position of an earlier corner
   std::size_t merged_vertices = 0;        // file vertices merged into an earlier exact duplicate
   std::size_t collapsed_faces = 0;        // faces dropped because the merge left fewer than 3 vertices
+  std::size_t unreferenced_vertices = 0;  // file vertices of no face, left out of the mesh
+  std::size_t split_non_manifold_vertices = 0; // vertices whose faces form several fans
+  std::size_t split_vertex_copies = 0;    // mesh vertices added by those splits (one per extra fan)
   std::size_t reoriented_faces = 0;       // faces flipped to agree with their neighbours
   std::size_t triangulated_polygons = 0;  // faces with more than three sides
   std::size_t repaired_degenerate_faces = 0; // zero-area triangles removed by flips or boundary cuts
@@ -85,30 +95,60 @@ struct Input_repairs
 
 /// The checked input: a triangulated, manifold, connected, oriented surface of genus 0.
 ///
-/// When no vertex was merged, vertex `i` of `mesh` is vertex `i` of the file. Otherwise the
-/// mesh has one vertex per class of exact duplicates, in the file order of their first
-/// members: `mesh_vertex_of_file_vertex[i]` is the mesh vertex of file vertex `i`, and a
+/// The file's vertices are its vertex records (OFF, OBJ, PLY) or the distinct corner
+/// positions of its facets in the order of their first occurrence (STL). When nothing was
+/// merged, left out or split, vertex `i` of `mesh` is vertex `i` of the file. Otherwise the
+/// mesh has one vertex per class of exact duplicates that belongs to a face, in the file
+/// order of the first members, then the copies made by splitting non-manifold vertices:
+/// `mesh_vertex_of_file_vertex[i]` is the mesh vertex of file vertex `i` (the one of the
+/// first fan for a split vertex, `no_mesh_vertex` for a vertex of no face), and a
 /// per-vertex output "in input order" has one line per file vertex, duplicates repeating
 /// the values of their mesh vertex.
 struct Input_mesh
 {
+  /// The value of `mesh_vertex_of_file_vertex` for a file vertex of no face.
+  static constexpr std::size_t no_mesh_vertex = std::size_t(-1);
+
   Mesh mesh;
   std::string path;
-  std::string format;          // "off", "obj" or "ply"
+  std::string format;          // "off", "obj", "ply" or "stl"
   std::size_t file_vertices = 0;
-  std::size_t file_faces = 0;  // polygons in the file
+  std::size_t file_faces = 0;  // polygons (STL: facets) in the file
   std::size_t triangulated_faces = 0; // polygons with more than three sides, triangulated
   Input_repairs repairs;
   std::vector<std::size_t> mesh_vertex_of_file_vertex; // size file_vertices
-  std::vector<std::size_t> file_vertex_of_mesh_vertex; // the first file vertex of each class
+  std::vector<std::size_t> file_vertex_of_mesh_vertex; // the first file vertex of each class; of the original for a copy
+  std::vector<std::pair<std::size_t, Point_3>> unreferenced_points; // file vertex and position, in file order
 
-  /// The mesh vertex that file vertex `i` became.
+  /// Whether file vertex `i` belongs to a face, and so has a mesh vertex.
+  bool has_mesh_vertex(std::size_t i) const { return mesh_vertex_of_file_vertex.at(i) != no_mesh_vertex; }
+  /// The mesh vertex that file vertex `i` became; `Mesh::null_vertex()` for a vertex of no face.
   Mesh::Vertex_index vertex_of_file_vertex(std::size_t i) const
   {
-    return Mesh::Vertex_index(Mesh::size_type(mesh_vertex_of_file_vertex.at(i)));
+    return has_mesh_vertex(i) ? Mesh::Vertex_index(Mesh::size_type(mesh_vertex_of_file_vertex[i])) : Mesh::null_vertex();
   }
-  /// True when vertex `i` of the mesh is vertex `i` of the file for every `i`.
-  bool has_file_vertex_order() const { return repairs.merged_vertices == 0; }
+  /// The position of file vertex `i`, which belongs to no face.
+  const Point_3& unreferenced_point(std::size_t i) const
+  {
+    const auto it = std::lower_bound(unreferenced_points.begin(), unreferenced_points.end(), i,
+                                     [](const auto& entry, std::size_t j) { return entry.first < j; });
+    if(it == unreferenced_points.end() || it->first != i) throw std::out_of_range("file vertex of a face");
+    return it->second;
+  }
+  /// The number of mesh vertices of file vertex `i`: 0 when it belongs to no face, more than
+  /// one when it was split at a non-manifold point.
+  std::size_t mesh_vertex_count(std::size_t i) const
+  {
+    if(!has_mesh_vertex(i)) return 0;
+    const std::size_t first = file_vertex_of_mesh_vertex[mesh_vertex_of_file_vertex[i]];
+    return std::size_t(std::count(file_vertex_of_mesh_vertex.begin(), file_vertex_of_mesh_vertex.end(), first));
+  }
+  /// True when vertex `i` of the mesh is vertex `i` of the file for every `i`, and the mesh
+  /// has no other vertex.
+  bool has_file_vertex_order() const
+  {
+    return repairs.merged_vertices == 0 && repairs.unreferenced_vertices == 0 && repairs.split_vertex_copies == 0;
+  }
 };
 
 namespace internal {
@@ -214,7 +254,7 @@ private:
         // keywords end at any character that is not alphanumeric, so BINARY may also follow
         // OFF within one token here ("OFF\x0eBINARY").
         if(token.find("BINARY") != std::string::npos)
-          throw Input_error("'" + name_ + "' is a binary OFF file; qiso reads ASCII OFF, OBJ or PLY");
+          throw Input_error("'" + name_ + "' is a binary OFF file; qiso reads ASCII OFF, OBJ, PLY or STL");
         const bool keyword = first && token.find("OFF") != std::string::npos;
         first = false;
         if(keyword)
@@ -256,7 +296,7 @@ private:
     CGAL::File_scanner_OFF scanner(in_, false);
     if(in_.fail()) throw Input_error("'" + name_ + "' is not an OFF file (malformed or missing OFF header)");
     if(scanner.binary())
-      throw Input_error("'" + name_ + "' is a binary OFF file; qiso reads ASCII OFF, OBJ or PLY");
+      throw Input_error("'" + name_ + "' is a binary OFF file; qiso reads ASCII OFF, OBJ, PLY or STL");
     if(scanner.skel()) throw Input_error("'" + name_ + "' is a SKEL file, not an OFF surface");
     if(scanner.n_dimensional() && scanner.dimension() != 3)
       throw Input_error("'" + name_ + "' has " + std::to_string(scanner.dimension()) +
@@ -815,8 +855,206 @@ inline bool read_plain_off(const std::string& content, std::vector<Point_3>& poi
   return at == end ? true : fail();
 }
 
-// Reads the polygon soup: plain ASCII OFF in one pass, else with CGAL's reader for `format`,
-// after the pre-scan.
+// ---------------------------------------------------------------------------------------
+// STL: one triangle per facet, each with its own three corners; the reader gives the 3 F
+// corners as points and the facets as triangles on them (the parser merges the corners).
+// Binary STL is an 80-byte header, a uint32 facet count and 50 bytes per facet (normal and
+// three corners as little-endian float32, a uint16 attribute), so the size must be exactly
+// 84 + 50 N. ASCII STL starts with `solid`, as the headers of some binary files do: a file
+// starting with `solid` is read as ASCII when its text parses, else as binary when its size
+// fits its count; else it is refused as ASCII (naming the line) when it is text, as binary
+// (naming the size it should have) when it holds control bytes.
+class Stl_reader
+{
+public:
+  Stl_reader(const std::string& content, const std::string& name, std::vector<Point_3>& points,
+             std::vector<Polygon>& polygons)
+    : content_(content), name_(name), points_(points), polygons_(polygons)
+  {}
+
+  void run()
+  {
+    if(!starts_with_solid())
+    {
+      read_binary();
+      return;
+    }
+    try
+    {
+      read_ascii();
+    }
+    catch(const Input_error&)
+    {
+      if(!binary_size_fits() && !looks_binary()) throw;
+      if(!binary_size_fits())
+        throw Input_error("'" + name_ + "' is not a valid binary STL: " + binary_size_problem() +
+                          "; its header starts with 'solid', but it is no ASCII STL either");
+      points_.clear();
+      polygons_.clear();
+      read_binary();
+    }
+  }
+
+private:
+  bool starts_with_solid() const
+  {
+    const std::size_t first = content_.find_first_not_of(" \t\r\n");
+    return first != std::string::npos && lower(content_.substr(first, 5)) == "solid";
+  }
+
+  /// Control bytes other than white space: no text file.
+  bool looks_binary() const
+  {
+    return std::any_of(content_.begin(), content_.end(), [](char c) {
+      return (unsigned char)c < 0x20 && !std::isspace((unsigned char)c);
+    });
+  }
+
+  static std::string lower(std::string s)
+  {
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return s;
+  }
+
+  /// The facet count of a binary header.
+  std::uint64_t binary_count() const
+  {
+    std::uint64_t n = 0;
+    for(int k = 3; k >= 0; --k) n = (n << 8) | std::uint8_t(content_[std::size_t(80 + k)]);
+    return n;
+  }
+
+  bool binary_size_fits() const { return content_.size() >= 84 && content_.size() == 84 + 50 * binary_count(); }
+
+  std::string binary_size_problem() const
+  {
+    if(content_.size() < 84)
+      return "it holds " + std::to_string(content_.size()) + " bytes, fewer than the 84 of a binary STL header";
+    const std::uint64_t n = binary_count();
+    return "its header announces " + std::to_string(n) + " facets, 84 + 50 * " + std::to_string(n) + " = " +
+           std::to_string(84 + 50 * n) + " bytes, but it holds " + std::to_string(content_.size()) +
+           " bytes (truncated, or a size mismatch)";
+  }
+
+  /// The little-endian float32 at byte `at`, as a double.
+  double binary_float(std::size_t at) const
+  {
+    std::uint32_t bits = 0;
+    for(int k = 3; k >= 0; --k) bits = (bits << 8) | std::uint8_t(content_[at + std::size_t(k)]);
+    float value;
+    std::memcpy(&value, &bits, 4);
+    return double(value);
+  }
+
+  void read_binary()
+  {
+    if(!binary_size_fits()) throw Input_error("'" + name_ + "' is not a valid binary STL: " + binary_size_problem());
+    const std::size_t n = std::size_t(binary_count());
+    if(n == 0) throw Input_error("'" + name_ + "' has no facets");
+    points_.reserve(3 * n);
+    polygons_.reserve(n);
+    for(std::size_t f = 0; f < n; ++f)
+    {
+      const std::size_t record = 84 + 50 * f + 12; // after the normal
+      for(std::size_t c = 0; c < 3; ++c)
+        points_.emplace_back(binary_float(record + 12 * c), binary_float(record + 12 * c + 4),
+                             binary_float(record + 12 * c + 8));
+      polygons_.push_back({3 * f, 3 * f + 1, 3 * f + 2});
+    }
+  }
+
+  [[noreturn]] void refuse(const std::string& what) const
+  {
+    throw Input_error("'" + name_ + "', line " + std::to_string(line_) + ": " + what);
+  }
+
+  /// The next white-space separated token, empty at the end of the file; counts the lines.
+  std::string next_token()
+  {
+    while(at_ < content_.size() && std::isspace((unsigned char)content_[at_]))
+      if(content_[at_++] == '\n') ++line_;
+    const std::size_t first = at_;
+    while(at_ < content_.size() && !std::isspace((unsigned char)content_[at_])) ++at_;
+    return content_.substr(first, at_ - first);
+  }
+
+  /// The rest of the line (a solid's name).
+  void skip_line()
+  {
+    while(at_ < content_.size() && content_[at_] != '\n') ++at_;
+  }
+
+  /// The next token, which must be `keyword` (in any case).
+  void expect(const char* keyword, const char* where)
+  {
+    const std::string token = next_token();
+    if(token.empty()) refuse(std::string("the file ends ") + where + " (truncated, or no endsolid)");
+    if(lower(token) != keyword)
+      refuse("'" + std::string(keyword) + "' expected " + where + ", found '" + excerpt(token) + "'");
+  }
+
+  /// The next token as a number, finite for a coordinate (the normals are not used).
+  double number(bool coordinate, const char* where)
+  {
+    std::string token = next_token();
+    if(token.empty()) refuse(std::string("the file ends ") + where + " (truncated, or no endsolid)");
+    const char* first = token.data() + (token[0] == '+' ? 1 : 0);
+    const char* const end = token.data() + token.size();
+    double value = 0;
+    const auto parsed = std::from_chars(first, end, value, std::chars_format::general);
+    if(parsed.ptr != end || (coordinate && !is_number_token(token)))
+      refuse("'" + excerpt(token) + "' is not a number (" + where + ")");
+    if(parsed.ec == std::errc::result_out_of_range) value = std::strtod(token.c_str(), nullptr); // 0 or a subnormal when tiny
+    if(coordinate && !std::isfinite(value))
+      refuse("the coordinate " + excerpt(token) + " is not finite (" + where + ")");
+    return value;
+  }
+
+  /// solid [name] { facet normal nx ny nz outer loop vertex x y z (3 times) endloop endfacet }
+  /// endsolid [name], then nothing but white space.
+  void read_ascii()
+  {
+    expect("solid", "at the start");
+    skip_line();
+    for(;;)
+    {
+      const std::string token = lower(next_token());
+      if(token == "endsolid") break;
+      if(token != "facet")
+        refuse(token.empty() ? std::string("the file ends inside the solid (truncated, or no endsolid)")
+                             : "'facet' or 'endsolid' expected, found '" + excerpt(token) + "'");
+      const std::size_t f = polygons_.size();
+      const std::string where = "in facet " + std::to_string(f);
+      expect("normal", where.c_str());
+      for(int k = 0; k < 3; ++k) number(false, where.c_str());
+      expect("outer", where.c_str());
+      expect("loop", where.c_str());
+      for(int c = 0; c < 3; ++c)
+      {
+        expect("vertex", where.c_str());
+        const double x = number(true, where.c_str()), y = number(true, where.c_str()), z = number(true, where.c_str());
+        points_.emplace_back(x, y, z);
+      }
+      expect("endloop", where.c_str());
+      expect("endfacet", where.c_str());
+      polygons_.push_back({3 * f, 3 * f + 1, 3 * f + 2});
+    }
+    skip_line();
+    const std::string rest = next_token();
+    if(!rest.empty()) refuse("'" + excerpt(rest) + "' after endsolid (qiso reads one solid per file)");
+    if(polygons_.empty()) throw Input_error("'" + name_ + "' has no facets");
+  }
+
+  const std::string& content_;
+  const std::string& name_;
+  std::vector<Point_3>& points_;
+  std::vector<Polygon>& polygons_;
+  std::size_t at_ = 0;   // the next byte of an ASCII file
+  std::size_t line_ = 1; // its line
+};
+
+// Reads the polygon soup: plain ASCII OFF in one pass, STL with Stl_reader (its facets'
+// corners unmerged), else with CGAL's reader for `format`, after the pre-scan.
 inline void read_soup(const std::string& content, const std::string& format, const std::string& name,
                       std::vector<Point_3>& points, std::vector<Polygon>& polygons)
 {
@@ -842,6 +1080,11 @@ inline void read_soup(const std::string& content, const std::string& format, con
       std::istringstream in(content, std::ios::in | std::ios::binary);
       ok = CGAL::IO::read_PLY(in, points, polygons);
     }
+    else if(format == "stl")
+    {
+      Stl_reader(content, name, points, polygons).run();
+      ok = true;
+    }
     else if(format == "obj")
     {
       // OBJ has no counts: polygons grow one index at a time, bounded by the file size.
@@ -861,7 +1104,7 @@ inline void read_soup(const std::string& content, const std::string& format, con
                               " (separate the indices with spaces)");
     }
     else
-      throw Input_error("'" + name + "': unsupported format '." + format + "' (OFF, OBJ or PLY)");
+      throw Input_error("'" + name + "': unsupported format '." + format + "' (OFF, OBJ, PLY or STL)");
   }
   catch(const Input_error&)
   {
@@ -981,8 +1224,9 @@ inline long long euler_characteristic(const Mesh& mesh)
 }
 
 /// The steps of parse_input_mesh(), in the order run() takes them: the file's soup is read
-/// and checked, exact duplicate vertices are merged, the soup is checked to be a manifold
-/// and oriented, then the mesh is built, checked to be of genus 0, triangulated and rid of its
+/// and checked, exact duplicate vertices (and STL corners) are merged, vertices of no face
+/// are left out, the edges are checked to be manifold, non-manifold vertices are split, the
+/// soup is oriented, then the mesh is built, checked to be of genus 0, triangulated and rid of its
 /// zero-area triangles. Each step refuses with an Input_error naming what it found.
 class Input_mesh_parser
 {
@@ -1003,12 +1247,13 @@ public:
     check_file_faces();
     merge_duplicate_vertices();
     map_faces_to_mesh_vertices();
-    check_vertices_referenced();
+    number_stl_points();
+    leave_out_unreferenced_vertices();
     // The sides of the polygons as edges, kept only for the manifold checks and the orientation.
     {
-      const std::vector<Edge_use> uses = sorted_edge_uses();
+      std::vector<Edge_use> uses = sorted_edge_uses();
       check_manifold_edges(uses);
-      check_manifold_vertices();
+      if(split_non_manifold_vertices()) uses = sorted_edge_uses();
       orient_faces(uses);
     }
     build_polygon_mesh();
@@ -1046,6 +1291,13 @@ private:
     if(polygons_.empty()) throw Input_error(at_ + " has no faces");
   }
 
+  /// Point `i` of the file's soup as the messages name it: a vertex, or an STL facet's corner.
+  std::string file_point(std::size_t i) const
+  {
+    if(format_ == "stl") return "corner " + std::to_string(i % 3) + " of facet " + std::to_string(i / 3);
+    return "vertex " + std::to_string(i);
+  }
+
   /// Finite coordinates within the supported magnitude, so that the later stages stay far
   /// from overflow.
   void check_coordinates() const
@@ -1053,13 +1305,13 @@ private:
     for(std::size_t i = 0; i < points_.size(); ++i)
     {
       if(!internal::is_finite(points_[i]))
-        throw Input_error(at_ + ": vertex " + std::to_string(i) + " has a non-finite coordinate (NaN or infinity)");
+        throw Input_error(at_ + ": " + file_point(i) + " has a non-finite coordinate (NaN or infinity)");
       for(int c = 0; c < 3; ++c)
         if(std::abs(points_[i][c]) > limits_.max_abs_coordinate)
         {
           std::ostringstream value;
           value << points_[i][c];
-          throw Input_error(at_ + ": vertex " + std::to_string(i) + " has the coordinate " + value.str() +
+          throw Input_error(at_ + ": " + file_point(i) + " has the coordinate " + value.str() +
                             ", beyond the supported magnitude of 1e100");
         }
     }
@@ -1141,21 +1393,51 @@ private:
       throw Input_error(at_ + " has no face of non-zero size (all faces collapse to points or segments)");
   }
 
-  /// Every vertex belongs to a face: the outputs list the file's vertices, and a vertex of
-  /// no face would have no values there.
-  void check_vertices_referenced() const
+  /// STL: the distinct corner positions are the file's vertices, in the order of their first
+  /// occurrence (the order the merge gave the mesh vertices); the merge is one of corners.
+  void number_stl_points()
   {
-    std::vector<char> used(mesh_points_.size(), 0);
+    if(format_ != "stl") return;
+    result_.repairs.merged_stl_corners = result_.repairs.merged_vertices;
+    result_.repairs.merged_vertices = 0;
+    result_.file_vertices = mesh_points_.size();
+    result_.file_vertex_of_mesh_vertex.resize(mesh_points_.size());
+    std::iota(result_.file_vertex_of_mesh_vertex.begin(), result_.file_vertex_of_mesh_vertex.end(), std::size_t(0));
+    result_.mesh_vertex_of_file_vertex = result_.file_vertex_of_mesh_vertex;
+  }
+
+  /// Vertices of no face are left out of the mesh (a repair): their file vertices get
+  /// Input_mesh::no_mesh_vertex and keep their position for the outputs in file order.
+  void leave_out_unreferenced_vertices()
+  {
+    const std::size_t none = Input_mesh::no_mesh_vertex;
+    std::vector<std::size_t> kept_index(mesh_points_.size(), none);
     for(const Polygon& poly : soup_)
-      for(std::size_t v : poly) used[v] = 1;
-    std::size_t unused = std::size_t(std::count(used.begin(), used.end(), 0));
-    if(unused > 0)
+      for(std::size_t v : poly) kept_index[v] = 0;
+    std::size_t kept = 0;
+    for(std::size_t& k : kept_index)
+      if(k != none) k = kept++;
+    if(kept == mesh_points_.size()) return;
+    for(std::size_t i = 0; i < result_.file_vertices; ++i)
     {
-      const std::size_t first = std::size_t(std::find(used.begin(), used.end(), 0) - used.begin());
-      throw Input_error(at_ + ": vertex " + file_vertex(first) + " belongs to no face" +
-                        (unused > 1 ? " (" + std::to_string(unused) + " such vertices)" : std::string()) +
-                        "; remove unreferenced vertices");
+      std::size_t& m = result_.mesh_vertex_of_file_vertex[i];
+      if(kept_index[m] == none)
+      {
+        result_.unreferenced_points.emplace_back(i, mesh_points_[m]);
+        ++result_.repairs.unreferenced_vertices;
+      }
+      m = kept_index[m];
     }
+    for(std::size_t m = 0; m < mesh_points_.size(); ++m)
+      if(kept_index[m] != none)
+      {
+        mesh_points_[kept_index[m]] = mesh_points_[m];
+        result_.file_vertex_of_mesh_vertex[kept_index[m]] = result_.file_vertex_of_mesh_vertex[m];
+      }
+    mesh_points_.resize(kept);
+    result_.file_vertex_of_mesh_vertex.resize(kept);
+    for(Polygon& poly : soup_)
+      for(std::size_t& v : poly) v = kept_index[v];
   }
 
   /// The sides of all polygons as undirected edges, sorted by (a, b, polygon): bucketed by a
@@ -1201,15 +1483,21 @@ private:
     }
   }
 
-  /// The faces around a vertex form one fan. The corners at v link its neighbours (previous
-  /// and next corner vertex); one fan = one connected link.
-  void check_manifold_vertices() const
+  /// A vertex whose faces form several fans becomes one vertex per fan (a repair). The
+  /// corners at v link its neighbours (previous and next corner vertex); one fan = one
+  /// connected link. The fan of the first corner keeps v, each other fan gets a copy of it
+  /// appended to the mesh vertices, standing for the same file vertex. The faces of an edge
+  /// lie in one fan of each of its ends, so one pass over the vertices splits them all.
+  /// Returns whether a vertex was split.
+  bool split_non_manifold_vertices()
   {
-    // The links, compressed by vertex: the corners at v are link[link_start[v] .. link_start[v + 1]).
-    std::vector<std::size_t> link_start(mesh_points_.size() + 1, 0);
+    const std::size_t n = mesh_points_.size();
+    // The links, compressed by vertex: the corners at v are link[link_start[v] .. link_start[v + 1]),
+    // in the order of the polygons.
+    std::vector<std::size_t> link_start(n + 1, 0);
     for(const Polygon& poly : soup_)
       for(std::size_t v : poly) ++link_start[v + 1];
-    for(std::size_t v = 0; v < mesh_points_.size(); ++v) link_start[v + 1] += link_start[v];
+    for(std::size_t v = 0; v < n; ++v) link_start[v + 1] += link_start[v];
     std::vector<std::pair<std::size_t, std::size_t>> link(link_start.back());
     {
       std::vector<std::size_t> fill(link_start.begin(), link_start.end() - 1);
@@ -1217,9 +1505,11 @@ private:
         for(std::size_t k = 0; k < poly.size(); ++k)
           link[fill[poly[k]]++] = {poly[(k + poly.size() - 1) % poly.size()], poly[(k + 1) % poly.size()]};
     }
+    // The vertex of each corner at a split vertex, in the order of the polygons.
+    std::unordered_map<std::size_t, std::vector<std::size_t>> vertex_of_corner;
     CGAL::Quasiisothermic_layout::internal::Union_find fans_of_vertex;
-    std::vector<std::size_t> neighbours;
-    for(std::size_t v = 0; v < mesh_points_.size(); ++v)
+    std::vector<std::size_t> neighbours, vertex_of_fan;
+    for(std::size_t v = 0; v < n; ++v)
     {
       const auto corners_begin = link.begin() + std::ptrdiff_t(link_start[v]);
       const auto corners_end = link.begin() + std::ptrdiff_t(link_start[v + 1]);
@@ -1234,14 +1524,38 @@ private:
       fans_of_vertex.reset(neighbours.size());
       std::size_t fans = neighbours.size();
       auto local = [&](std::size_t w) {
-        return std::size_t(std::lower_bound(neighbours.begin(), neighbours.end(), w) - neighbours.begin());
+        return int(std::lower_bound(neighbours.begin(), neighbours.end(), w) - neighbours.begin());
       };
       for(auto c = corners_begin; c != corners_end; ++c)
-        if(fans_of_vertex.unite(int(local(c->first)), int(local(c->second)))) --fans;
-      if(fans > 1)
-        throw Input_error(at_ + ": vertex " + file_vertex(v) + " is non-manifold (its faces form " +
-                          std::to_string(fans) + " fans that meet only at the vertex)");
+        if(fans_of_vertex.unite(local(c->first), local(c->second))) --fans;
+      if(fans == 1) continue;
+      vertex_of_fan.assign(neighbours.size(), Input_mesh::no_mesh_vertex);
+      std::vector<std::size_t>& corner_vertices = vertex_of_corner[v];
+      for(auto c = corners_begin; c != corners_end; ++c)
+      {
+        std::size_t& w = vertex_of_fan[std::size_t(fans_of_vertex.find(local(c->first)))];
+        if(w == Input_mesh::no_mesh_vertex && c == corners_begin) w = v;
+        if(w == Input_mesh::no_mesh_vertex)
+        {
+          w = mesh_points_.size();
+          const Point_3 p = mesh_points_[v];
+          mesh_points_.push_back(p);
+          result_.file_vertex_of_mesh_vertex.push_back(result_.file_vertex_of_mesh_vertex[v]);
+        }
+        corner_vertices.push_back(w);
+      }
+      ++result_.repairs.split_non_manifold_vertices;
+      result_.repairs.split_vertex_copies += fans - 1;
     }
+    if(vertex_of_corner.empty()) return false;
+    std::unordered_map<std::size_t, std::size_t> corners_seen;
+    for(Polygon& poly : soup_)
+      for(std::size_t& v : poly)
+      {
+        const auto split = vertex_of_corner.find(v);
+        if(split != vertex_of_corner.end()) v = split->second[corners_seen[split->first]++];
+      }
+    return true;
   }
 
   /// Faces that run along an edge the same way as their neighbour are flipped into agreement
@@ -1416,7 +1730,7 @@ private:
 
 
 /// Parses and checks a mesh given as the content of a file; `name` is used in messages,
-/// `format` is "off", "obj" or "ply". Throws Input_error when qiso cannot take it.
+/// `format` is "off", "obj", "ply" or "stl". Throws Input_error when qiso cannot take it.
 inline Input_mesh parse_input_mesh(const std::string& content, const std::string& format, const std::string& name,
                                    const Input_limits& limits = Input_limits())
 {
@@ -1437,9 +1751,9 @@ inline Input_mesh read_input_mesh(const std::string& path, const Input_limits& l
   if(fs::is_directory(status)) throw Input_error("cannot read '" + path + "': it is a directory");
   if(!fs::is_regular_file(status)) throw Input_error("cannot read '" + path + "': not a regular file");
   const std::string format = internal::lower_extension(path);
-  if(format != "off" && format != "obj" && format != "ply")
+  if(format != "off" && format != "obj" && format != "ply" && format != "stl")
     throw Input_error("'" + path + "': unsupported format '" + (format.empty() ? std::string("(no extension)") : "." + format) +
-                      "' (qiso reads .off, .obj and .ply)");
+                      "' (qiso reads .off, .obj, .ply and .stl)");
   const std::uintmax_t bytes = fs::file_size(path, ec);
   if(ec) throw Input_error("cannot read '" + path + "': " + ec.message());
   if(bytes > limits.max_file_bytes)

@@ -53,7 +53,7 @@ inline const char* usage_text()
          "            [--border straight|exact] [--incircles inner|all] [--threads N] [--quiet]\n"
          "\n"
          "Curvature-aligned quad layout and S-isothermic optimisation of a triangulated disk.\n"
-         "INPUT is an OFF, OBJ or PLY mesh; without it qiso runs on its bundled roof mesh.\n"
+         "INPUT is an OFF, OBJ, PLY or STL mesh; without it qiso runs on its bundled roof mesh.\n"
          "\n"
          "  -o, --output OUTDIR   output directory (default qiso-out)\n"
          "  --stage S             stop after stage S (default: the whole pipeline)\n"

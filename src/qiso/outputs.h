@@ -25,20 +25,29 @@ namespace qiso {
 
 namespace internal {
 
-/// curvature.ply: the input vertices in file order (merged duplicates repeat their vertex)
-/// with kmax, kmin and dmax.
+/// curvature.ply: the input vertices in file order with kmax, kmin and dmax. Merged
+/// duplicates repeat their vertex, a split vertex has the values of its first fan, and a
+/// vertex of no face its position with zero curvatures and the zero direction (undefined).
 inline void write_curvature_ply(std::ostream& os, const Input_mesh& input, const Layout& result)
 {
   const auto kmax = result.kmax(), kmin = result.kmin();
   const auto dmax = result.dmax();
   Text_writer out(os);
   out << "ply\nformat ascii 1.0\ncomment qiso principal curvatures; dmax: unit direction of maximal curvature\n"
+      << (input.unreferenced_points.empty() ? ""
+                                            : "comment a vertex of no face: kmax = kmin = 0, dmax = 0 0 0 (undefined)\n")
       << "element vertex " << input.file_vertices << '\n';
   for(const char* name : {"x", "y", "z", "kmax", "kmin", "dmax_x", "dmax_y", "dmax_z"})
     out << "property double " << name << '\n';
   out << "end_header\n";
   for(std::size_t i = 0; i < input.file_vertices; ++i)
   {
+    if(!input.has_mesh_vertex(i))
+    {
+      const Point_3& p = input.unreferenced_point(i);
+      out << p.x() << ' ' << p.y() << ' ' << p.z() << " 0 0 0 0 0\n";
+      continue;
+    }
     const Mesh::Vertex_index v = input.vertex_of_file_vertex(i);
     const Point_3& p = result.mesh().point(v);
     const Kernel::Vector_3 d = get(dmax, v);

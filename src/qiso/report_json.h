@@ -29,8 +29,9 @@ struct Input_description
 };
 
 /// The number of a mesh vertex in qiso's outputs (cones.txt, report.json): its vertex in the
-/// input file. The vertices the package inserted come after the file's vertices, in the
-/// order of their insertion, as they come after the input's vertices in layout.obj.
+/// input file (for the copies of a split non-manifold vertex, the vertex they were split
+/// from). The vertices the package inserted come after the file's vertices, in the order of
+/// their insertion, as they come after the input's vertices in layout.obj.
 inline std::size_t output_vertex_index(const Input_mesh& input, Mesh::Vertex_index v)
 {
   const std::size_t i = std::size_t(v), read = input.file_vertex_of_mesh_vertex.size();
@@ -59,8 +60,12 @@ inline Json input_json(const Input_mesh& input, const Input_description& d)
   in["bbox_diagonal"] = d.bbox_diagonal;
   const Input_repairs& r = input.repairs;
   Json& repairs = in["repairs"];
+  repairs["merged_stl_corners"] = r.merged_stl_corners;
   repairs["merged_vertices"] = r.merged_vertices;
   repairs["collapsed_faces"] = r.collapsed_faces;
+  repairs["unreferenced_vertices"] = r.unreferenced_vertices;
+  repairs["split_non_manifold_vertices"] = r.split_non_manifold_vertices;
+  repairs["split_vertex_copies"] = r.split_vertex_copies;
   repairs["reoriented_faces"] = r.reoriented_faces;
   repairs["triangulated_polygons"] = r.triangulated_polygons;
   repairs["repaired_degenerate_faces"] = r.repaired_degenerate_faces;
@@ -158,6 +163,9 @@ inline Json cone_detection_json(const QL::Cone_detection_report<Mesh::Vertex_ind
   r["moved_to_higher_valence"] = found.moved_to_higher_valence;
   r["removed_to_fit_boundary"] = found.removed;
   r["added_to_fit_boundary"] = found.added;
+  r["separated"] = found.separated;
+  r["cancelled_pairs_on_closed_surface"] = found.cancelled_pairs;
+  r["min_cone_separation"] = d.parameters.min_cone_separation;
   r["smoothing_length"] = d.parameters.smoothing_length;
   r["cancellation_radius"] = d.parameters.cancellation_radius;
   r["coarsenings"] = d.coarsenings;

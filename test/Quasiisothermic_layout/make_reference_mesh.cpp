@@ -2,10 +2,17 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
 // Writes one of the analytic reference surfaces as an OFF file, for trying qiso and for
-// the benchmark:  qiso_reference_mesh NAME VERTICES OUT.off [--noise F] [--seed S]
+// the benchmark and the bundled example meshes:
+//
+//   qiso_reference_mesh NAME VERTICES OUT.off [--noise F] [--seed S] [--axes A,B,C]
+//
+// NAME is one of the reference surfaces, a surface with holes (catenoid-band, enneper-holes,
+// roof-openings) or closed-ellipsoid, the closed triaxial ellipsoid with semi-axes --axes
+// (default 1.5,1.2,0.8).
 
 #include "reference_surfaces.h"
 
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 
@@ -13,18 +20,27 @@ int main(int argc, char** argv)
 {
   if(argc < 4)
   {
-    std::cerr << "usage: qiso_reference_mesh NAME VERTICES OUT.off [--noise F] [--seed S]\nnames:";
+    std::cerr << "usage: qiso_reference_mesh NAME VERTICES OUT.off [--noise F] [--seed S] [--axes A,B,C]\nnames:";
     for(const auto& n : Reference_surfaces::all_surface_names()) std::cerr << ' ' << n;
-    std::cerr << '\n';
+    std::cerr << " catenoid-band enneper-holes roof-openings closed-ellipsoid\n";
     return 2;
   }
   double noise = 0;
   unsigned seed = 1;
+  double axes[3] = {1.5, 1.2, 0.8}; // the closed ellipsoid's semi-axes
   for(int i = 4; i + 1 < argc; i += 2)
   {
     std::string a = argv[i];
     if(a == "--noise") noise = std::atof(argv[i + 1]);
     else if(a == "--seed") seed = unsigned(std::atoi(argv[i + 1]));
+    else if(a == "--axes")
+    {
+      if(std::sscanf(argv[i + 1], "%lf,%lf,%lf", &axes[0], &axes[1], &axes[2]) != 3)
+      {
+        std::cerr << "--axes needs A,B,C\n";
+        return 2;
+      }
+    }
     else
     {
       std::cerr << "unknown option " << a << '\n';
@@ -33,7 +49,11 @@ int main(int argc, char** argv)
   }
   try
   {
-    auto mesh = Reference_surfaces::make_reference_mesh(argv[1], std::atoi(argv[2]), noise, seed);
+    const std::string name = argv[1];
+    auto mesh = name == "closed-ellipsoid"
+                  ? Reference_surfaces::make_closed_ellipsoid_mesh(axes[0], axes[1], axes[2], std::atoi(argv[2]), seed)
+                  : Reference_surfaces::make_reference_mesh(name, std::atoi(argv[2]), noise, seed);
+    if(name == "closed-ellipsoid" && noise > 0) Reference_surfaces::add_normal_noise(mesh, noise, seed + 1000);
     Reference_surfaces::write_off(mesh, argv[3]);
     std::cout << argv[3] << ": " << mesh.points.size() << " vertices, " << mesh.triangles.size() << " triangles, "
               << mesh.umbilics.size() << " umbilics\n";

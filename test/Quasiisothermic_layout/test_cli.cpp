@@ -186,6 +186,56 @@ std::string to_ply_binary(const Soup& s)
   return out;
 }
 
+// ASCII STL: one facet per face (triangles only), each with its own three corners.
+std::string to_stl_ascii(const Soup& s)
+{
+  std::ostringstream os;
+  os << "solid qiso test mesh\n";
+  for(const auto& f : s.faces)
+  {
+    os << "  facet normal 0 0 1\n    outer loop\n";
+    for(long long v : f)
+    {
+      const auto& p = s.points[std::size_t(v)];
+      os << "      vertex " << number(p[0]) << ' ' << number(p[1]) << ' ' << number(p[2]) << '\n';
+    }
+    os << "    endloop\n  endfacet\n";
+  }
+  os << "endsolid qiso test mesh\n";
+  return os.str();
+}
+
+// Binary STL with float32 corners; `header` fills the 80-byte header.
+std::string to_stl_binary(const Soup& s, const std::string& header = "binary STL written by test_cli")
+{
+  std::string out = header.substr(0, 80);
+  out.resize(80, '\0');
+  append_binary(out, std::uint32_t(s.faces.size()));
+  for(const auto& f : s.faces)
+  {
+    for(int k = 0; k < 3; ++k) append_binary(out, 0.0f);
+    for(long long v : f)
+      for(double c : s.points[std::size_t(v)]) append_binary(out, float(c));
+    append_binary(out, std::uint16_t(0));
+  }
+  return out;
+}
+
+// The file vertices of an STL file of `s`: its points in the order of their first use by a face.
+std::vector<std::size_t> first_occurrence_order(const Soup& s)
+{
+  std::vector<std::size_t> order;
+  std::vector<char> seen(s.points.size(), 0);
+  for(const auto& f : s.faces)
+    for(long long v : f)
+      if(!seen[std::size_t(v)])
+      {
+        seen[std::size_t(v)] = 1;
+        order.push_back(std::size_t(v));
+      }
+  return order;
+}
+
 // ---------------------------------------------------------------------------------------
 // Running qiso.
 
@@ -567,7 +617,7 @@ TEST_F(Cli, MalformedPlyHeaders)
 
 TEST_F(Cli, UnsupportedPaths)
 {
-  expect_refused(file("mesh.stl", "solid x\nendsolid x\n"), {"unsupported format '.stl'"});
+  expect_refused(file("mesh.stp", "solid x\nendsolid x\n"), {"unsupported format '.stp'", ".stl"});
   expect_refused(file("mesh", to_off(grid(2))), {"no extension"});
   fs::create_directory(dir / "folder.off");
   expect_refused(dir / "folder.off", {"is a directory"});
@@ -595,14 +645,6 @@ TEST_F(Cli, UnreadableFile)
   }
   else
     expect_refused(p, {"cannot open", "locked.off"});
-}
-
-TEST_F(Cli, UnreferencedVertices)
-{
-  Soup s = grid(4);
-  s.points.push_back({5, 5, 5});
-  s.points.push_back({6, 5, 5});
-  expect_refused(file("unreferenced.off", to_off(s)), {"vertex 25 belongs to no face", "2 such vertices"});
 }
 
 TEST_F(Cli, ClosedSurface)
@@ -660,13 +702,14 @@ TEST_F(Cli, NonManifoldVertex)
 {
   // Two triangles of a bow-tie meet at vertex 2 only, inside a larger disk elsewhere.
   const std::string bowtie = "OFF\n5 2 0\n0 0 0\n1 0 0\n0.5 0.5 0\n0 1 0\n1 1 0\n3 0 1 2\n3 2 4 3\n";
-  expect_refused(file("bowtie.off", bowtie), {"vertex 2 is non-manifold", "2 fans"});
+  // Split into one vertex per fan, the bow-tie falls apart (vertices of no face aside).
+  expect_refused(file("bowtie.off", bowtie), {"2 connected components"});
   Soup s = grid(4);
   // Glue a triangle to the corner vertex 24 of the grid by that vertex only.
   s.points.push_back({2, 2, 0});
   s.points.push_back({2, 1.5, 0});
   s.faces.push_back({24, 26, 25});
-  expect_refused(file("corner_bowtie.obj", to_obj(s)), {"vertex 24 is non-manifold"});
+  expect_refused(file("corner_bowtie.obj", to_obj(s)), {"2 connected components"});
 }
 
 TEST_F(Cli, TwoComponents)
@@ -748,6 +791,38 @@ TEST_F(Cli, NonOrientable)
     s.faces.push_back({a, d, b});
   }
   expect_refused(file("moebius.off", to_off(s)), {"cannot be oriented consistently"});
+  expect_refused(file("moebius.stl", to_stl_ascii(s)), {"cannot be oriented consistently"});
+  expect_refused(file("moebius_binary.stl", to_stl_binary(s)), {"cannot be oriented consistently"});
+}
+
+TEST_F(Cli, BadStlFiles)
+{
+  const Soup s = grid(4);
+  const std::string ascii = to_stl_ascii(s), binary = to_stl_binary(s);
+  expect_refused(file("cut.stl", binary.substr(0, binary.size() - 7)),
+                 {"cut.stl", "32 facets", "1684 bytes", "1677 bytes", "truncated"});
+  expect_refused(file("long.stl", binary + "x"), {"size mismatch"});
+  // A binary header that starts with "solid", cut: neither ASCII nor binary STL.
+  const std::string solid_binary = to_stl_binary(s, "solid but binary");
+  expect_refused(file("cut_solid.stl", solid_binary.substr(0, solid_binary.size() - 50)), {"truncated", "solid"});
+  expect_refused(file("short.stl", "garbage"), {"fewer than the 84"});
+  expect_refused(file("no_facets.stl", to_stl_binary(Soup())), {"no facets"});
+  expect_refused(file("no_facets_ascii.stl", "solid empty\nendsolid empty\n"), {"no facets"});
+  std::string typo = ascii;
+  typo.replace(typo.find("vertex", typo.find("facet", 30)), 6, "vertx");
+  expect_refused(file("typo.stl", typo), {"line 11", "'vertex' expected in facet 1", "'vertx'"});
+  expect_refused(file("no_endsolid.stl", ascii.substr(0, ascii.find("endsolid"))), {"no endsolid"});
+  expect_refused(file("cut_ascii.stl", ascii.substr(0, ascii.find("endloop", ascii.size() / 2))), {"truncated"});
+  expect_refused(file("trailing.stl", ascii + "solid second\n"), {"after endsolid"});
+  std::string nan = ascii;
+  nan.replace(nan.find("vertex ") + 7, 2, "nan");
+  expect_refused(file("nan.stl", nan), {"line 4", "'nan", "not a number"});
+  std::string huge = ascii;
+  huge.replace(huge.find("vertex ") + 7, 2, "1e999");
+  expect_refused(file("huge.stl", huge), {"line 4", "not finite"});
+  Soup n = s;
+  n.points[7][1] = std::nan("");
+  expect_refused(file("nan_binary.stl", to_stl_binary(n)), {"of facet", "non-finite"});
 }
 
 TEST_F(Cli, DegenerateFaces)
@@ -929,6 +1004,95 @@ TEST_F(Cli, DuplicateVerticesMerged)
       for(long long v : f) grid_row.push_back(std::size_t(v));
     expect_same_curvature(dir / "soup" / "curvature.ply", dir / "grid" / "curvature.ply", grid_row, 1e-9);
   }
+}
+
+TEST_F(Cli, StlFilesRead)
+{
+  // The same grid as OFF, ASCII STL, binary STL and binary STL whose header starts with
+  // "solid": the STL files' vertices are the grid's points in the order of their first use.
+  const Soup s = grid(16);
+  expect_accepted(file("grid.off", to_off(s)), "off", curvature_only());
+  const std::vector<std::size_t> order = first_occurrence_order(s);
+  ASSERT_EQ(order.size(), 289u);
+  for(const auto& [name, content] : std::vector<std::pair<std::string, std::string>>{
+        {"ascii.stl", to_stl_ascii(s)}, {"binary.STL", to_stl_binary(s)}, {"solid.stl", to_stl_binary(s, "solid x")}})
+  {
+    const std::string out = name.substr(0, name.find('.'));
+    expect_accepted(file(name, content), out, curvature_only());
+    const std::string report = slurp(dir / out / "report.json");
+    EXPECT_NE(report.find("\"format\": \"stl\""), std::string::npos) << name;
+    EXPECT_EQ(report_integer(report, "file_vertices"), 289) << name;
+    EXPECT_EQ(report_integer(report, "vertices"), 289) << name;
+    EXPECT_EQ(report_integer(report, "file_faces"), 512) << name;
+    EXPECT_EQ(report_integer(report, "merged_stl_corners"), 3 * 512 - 289) << name;
+    EXPECT_EQ(report_integer(report, "merged_vertices"), 0) << name;
+    ASSERT_TRUE(stage_ran(report, "curvature"));
+    expect_same_curvature(dir / out / "curvature.ply", dir / "off" / "curvature.ply", order, 1e-9);
+  }
+}
+
+TEST_F(Cli, UnreferencedVerticesLeftOut)
+{
+  // The grid with a vertex of no face before its points and two after them.
+  const Soup g = grid(8);
+  Soup s = g;
+  s.points.insert(s.points.begin(), {5, 5, 5});
+  for(auto& f : s.faces)
+    for(auto& v : f) ++v;
+  s.points.push_back({6, 5, 5});
+  s.points.push_back({7, 5, 5});
+  expect_accepted(file("grid.off", to_off(g)), "grid", curvature_only());
+  expect_accepted(file("unreferenced.off", to_off(s)), "unreferenced", curvature_only());
+  const std::string report = slurp(dir / "unreferenced" / "report.json");
+  EXPECT_EQ(report_integer(report, "unreferenced_vertices"), 3);
+  EXPECT_EQ(report_integer(report, "file_vertices"), 84);
+  EXPECT_EQ(report_integer(report, "vertices"), 81);
+  ASSERT_TRUE(stage_ran(report, "curvature"));
+  const auto rows = read_curvature_ply(dir / "unreferenced" / "curvature.ply");
+  const auto grid_rows = read_curvature_ply(dir / "grid" / "curvature.ply");
+  ASSERT_EQ(rows.size(), 84u);
+  ASSERT_EQ(grid_rows.size(), 81u);
+  for(std::size_t i : {std::size_t(0), std::size_t(82), std::size_t(83)})
+  {
+    ASSERT_EQ(rows[i].size(), 8u);
+    const std::array<double, 3>& p = s.points[i];
+    EXPECT_EQ(rows[i], (std::vector<double>{p[0], p[1], p[2], 0, 0, 0, 0, 0})) << "row " << i;
+  }
+  for(std::size_t i = 0; i < 81; ++i)
+    for(std::size_t c = 0; c < 8; ++c) EXPECT_NEAR(rows[i + 1][c], grid_rows[i][c], 1e-9) << "row " << i + 1;
+  // A cone on a vertex of no face is named.
+  const fs::path cones = file("cones.txt", "0 1\n");
+  expect_refused(dir / "unreferenced.off", {"cone file", "line 1", "vertex 0 belongs to no face"},
+                 {"--cones", cones.string()});
+}
+
+TEST_F(Cli, NonManifoldVertexSplit)
+{
+  // An 8 x 8 grid without the quads (3, 3) and (4, 4): the two holes touch at vertex (4, 4),
+  // whose faces form two fans. Split, the holes are one: an annulus.
+  const Soup s = grid(8);
+  Soup pinched = s;
+  pinched.faces.clear();
+  for(std::size_t f = 0; f < s.faces.size(); ++f)
+  {
+    const std::size_t quad = f / 2, i = quad % 8, j = quad / 8;
+    if((i == 3 && j == 3) || (i == 4 && j == 4)) continue;
+    pinched.faces.push_back(s.faces[f]);
+  }
+  const long long pinch = 4 * 9 + 4;
+  expect_accepted(file("pinched.obj", to_obj(pinched)), "pinched", curvature_only());
+  const std::string report = slurp(dir / "pinched" / "report.json");
+  EXPECT_EQ(report_integer(report, "split_non_manifold_vertices"), 1);
+  EXPECT_EQ(report_integer(report, "split_vertex_copies"), 1);
+  EXPECT_EQ(report_integer(report, "file_vertices"), 81);
+  EXPECT_EQ(report_integer(report, "vertices"), 82);
+  EXPECT_EQ(report_integer(report, "boundary_loops"), 2);
+  EXPECT_EQ(report_integer(report, "genus"), 0);
+  ASSERT_TRUE(stage_ran(report, "curvature"));
+  EXPECT_EQ(read_curvature_ply(dir / "pinched" / "curvature.ply").size(), 81u);
+  // A cone on the split vertex would be ambiguous.
+  const fs::path cones = file("cones.txt", std::to_string(pinch) + " 1\n");
+  expect_refused(dir / "pinched.obj", {"vertex 40 is non-manifold", "split into 2"}, {"--cones", cones.string()});
 }
 
 TEST_F(Cli, InconsistentOrientationRepaired)

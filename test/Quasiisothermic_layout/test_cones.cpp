@@ -264,6 +264,77 @@ TEST(CurvatureLineIndex, NearbyPairsCancel)
   EXPECT_EQ(kept.cones.size(), 3u);
 }
 
+TEST(CurvatureLineCones, ConesOfOneSignKeepTheirSeparation)
+{
+  Field_mesh m(make_reference_mesh(plane_disk(1.0), 1500, 4));
+  const double h = m.mean_edge_length;
+  // Two stars 1.2 edges apart and a lemon far away, none cancelled.
+  set_planar_field(m, {{Vec2(0.1, 0.1), -1}, {Vec2(0.1 + 1.2 * h, 0.1), -1}, {Vec2(-0.5, -0.3), +1}});
+  const int required = required_cone_curvature(m);
+  QL::Curvature_line_singularity_parameters p = raw_field();
+  p.localisation_radius = 0;
+  auto star_distance = [&](const std::vector<QL::Cone<vertex_descriptor>>& cones) {
+    std::vector<Vec3> stars;
+    for(const auto& c : cones)
+      if(c.curvature_over_pi < 0) stars.push_back(m.point(c.vertex));
+    EXPECT_EQ(stars.size(), 2u);
+    return stars.size() == 2 ? (stars[0] - stars[1]).norm() : 0.0;
+  };
+  p.min_cone_separation = 0;
+  const auto close = QL::detect_curvature_line_cones(m.mesh, m.kmax, m.kmin, m.dmax, m.alpha, required, p);
+  EXPECT_LT(star_distance(close.cones), 2.5 * h) << "the stars where the field has them";
+  EXPECT_EQ(close.separated, 0);
+  p.min_cone_separation = 4;
+  const auto apart = QL::detect_curvature_line_cones(m.mesh, m.kmax, m.kmin, m.dmax, m.alpha, required, p);
+  // Along edges at least 4 mean edge lengths, so in space at least about 3 on this mesh.
+  EXPECT_GE(star_distance(apart.cones), 3 * h);
+  EXPECT_LE(star_distance(apart.cones), 6 * h) << "moved no farther than needed";
+  EXPECT_EQ(apart.separated, 1);
+  EXPECT_EQ(QL::total_curvature_over_pi(apart.cones), required);
+}
+
+TEST(CurvatureLineCones, ClosedSurfaceGetsAnEvenNumberOfPositiveCones)
+{
+  // On a sphere, a line field with five lemons and one star: in the stereographic chart
+  // z = (x + iy) / (1 - z) its angle is arg(f(z)) / 2, f with five zeros and one pole (at
+  // infinity it is regular: f grows like z^4).
+  Field_mesh m(make_closed_ellipsoid_mesh(1.0, 0.999, 0.998, 2000));
+  const std::vector<std::complex<double>> lemons = {{0, 0}, {0.9, 0}, {-0.9, 0}, {0, 0.9}, {0, -0.9}};
+  const std::complex<double> star(0.45, 0.45);
+  auto chart_point = [](std::complex<double> z) -> Vec3 {
+    const double n = std::norm(z);
+    return Vec3(2 * z.real(), 2 * z.imag(), n - 1) / (n + 1);
+  };
+  for(vertex_descriptor v : m.mesh.vertices())
+  {
+    const Vec3 p = m.point(v).normalized();
+    const std::complex<double> z(p.x() / (1 - p.z()), p.y() / (1 - p.z()));
+    std::complex<double> f = 1.0 / (z - star);
+    for(const auto& a : lemons) f *= z - a;
+    const double angle = 0.5 * std::arg(f), step = 1e-6 * (1 + std::abs(z));
+    const Vec3 du = (chart_point(z + step) - chart_point(z - step)) / (2 * step);
+    const Vec3 dv = (chart_point(z + std::complex<double>(0, step)) - chart_point(z - std::complex<double>(0, step))) / (2 * step);
+    put(m.dmax, v, to_cgal((std::cos(angle) * du + std::sin(angle) * dv).normalized()));
+    put(m.kmax, v, 1.0);
+    put(m.kmin, v, 0.0);
+  }
+  m.update_alpha();
+  const auto raw = QL::compute_curvature_line_singularities(m.mesh, m.kmax, m.kmin, m.dmax, m.alpha, raw_field());
+  int lemons_found = 0, stars_found = 0;
+  for(const auto& s : raw.singularities) (s.twice_index > 0 ? lemons_found : stars_found) += std::abs(s.twice_index);
+  EXPECT_EQ(lemons_found, 5);
+  EXPECT_EQ(stars_found, 1);
+  QL::Curvature_line_singularity_parameters p = raw_field();
+  p.localisation_radius = 0;
+  const auto cones = QL::detect_curvature_line_cones(m.mesh, m.kmax, m.kmin, m.dmax, m.alpha, 4, p);
+  int positive = 0;
+  for(const auto& c : cones.cones) positive += c.curvature_over_pi > 0;
+  EXPECT_EQ(positive % 2, 0) << "a seamless layout of a closed surface needs an even number of +pi cones";
+  EXPECT_EQ(cones.cancelled_pairs, 1);
+  EXPECT_EQ(cones.cones.size(), 4u) << "the star and the lemon nearest it cancelled";
+  EXPECT_EQ(QL::total_curvature_over_pi(cones.cones), 4);
+}
+
 TEST(CurvatureLineIndex, SingularitiesNearTheBoundaryBecomeInteriorCones)
 {
   Field_mesh m(make_reference_mesh(plane_disk(1.0), 1200, 5));

@@ -35,8 +35,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -1826,6 +1828,68 @@ TEST(InputMesh, PolygonFilledAsAHoleLeavesNoGarbage)
   ASSERT_EQ(input.mesh_vertex_of_file_vertex.size(), input.file_vertices);
   for(std::size_t i = 0; i < input.file_vertices; ++i)
     ASSERT_LT(input.mesh_vertex_of_file_vertex[i], m.number_of_vertices());
+}
+
+TEST(InputMesh, StlCornersAndVertexMaps)
+{
+  // Two facets of a square, in ASCII and binary STL: four distinct points, in the order of
+  // their first occurrence, the two corners on the diagonal merged.
+  const std::string ascii = "solid square\n"
+                            "facet normal 0 0 1\nouter loop\nvertex 1 0 0\nvertex 1 1 0\nvertex 0 0 0\nendloop\nendfacet\n"
+                            "FACET NORMAL nan nan nan\nOUTER LOOP\nVERTEX 0 0 0\nVERTEX +1 1 0\nVERTEX 0 1 0\nENDLOOP\nENDFACET\n"
+                            "endsolid square\n";
+  std::string binary(80, '\0');
+  auto put = [&binary](auto value) { binary.append(reinterpret_cast<const char*>(&value), sizeof value); };
+  put(std::uint32_t(2));
+  for(const auto& facet : {std::array<float, 9>{1, 0, 0, 1, 1, 0, 0, 0, 0}, std::array<float, 9>{0, 0, 0, 1, 1, 0, 0, 1, 0}})
+  {
+    for(int k = 0; k < 3; ++k) put(0.0f);
+    for(float c : facet) put(c);
+    put(std::uint16_t(0));
+  }
+  for(const std::string& content : {ascii, binary})
+  {
+    const qiso::Input_mesh input = qiso::parse_input_mesh(content, "stl", "square.stl");
+    EXPECT_EQ(input.file_vertices, 4u);
+    EXPECT_EQ(input.file_faces, 2u);
+    EXPECT_EQ(input.repairs.merged_stl_corners, 2u);
+    EXPECT_EQ(input.repairs.merged_vertices, 0u);
+    EXPECT_TRUE(input.has_file_vertex_order());
+    ASSERT_EQ(input.mesh.number_of_vertices(), 4u);
+    EXPECT_EQ(input.mesh.point(input.vertex_of_file_vertex(0)), qiso::Point_3(1, 0, 0));
+    EXPECT_EQ(input.mesh.point(input.vertex_of_file_vertex(3)), qiso::Point_3(0, 1, 0));
+  }
+  EXPECT_THROW(qiso::parse_input_mesh(ascii.substr(0, ascii.size() - 20), "stl", "cut.stl"), qiso::Input_error);
+  EXPECT_THROW(qiso::parse_input_mesh(binary.substr(0, binary.size() - 1), "stl", "cut.stl"), qiso::Input_error);
+
+  // Vertex 0 of no face, then a 4 x 4 grid of quads without the quads (1, 1) and (2, 2),
+  // whose faces form two fans at the grid vertex (2, 2), file vertex 13.
+  std::ostringstream grid;
+  grid << "OFF\n26 28 0\n9 9 9\n";
+  for(int j = 0; j < 5; ++j)
+    for(int i = 0; i < 5; ++i) grid << i << ' ' << j << " 0\n";
+  for(int j = 0; j < 4; ++j)
+    for(int i = 0; i < 4; ++i)
+      if(i != j || (i != 1 && i != 2))
+      {
+        const int a = 1 + 5 * j + i, b = a + 1, c = a + 6, d = a + 5;
+        grid << "3 " << a << ' ' << b << ' ' << c << "\n3 " << a << ' ' << c << ' ' << d << '\n';
+      }
+  const std::string off = grid.str();
+  const qiso::Input_mesh input = qiso::parse_input_mesh(off, "off", "pinch.off");
+  EXPECT_EQ(input.repairs.unreferenced_vertices, 1u);
+  EXPECT_EQ(input.repairs.split_non_manifold_vertices, 1u);
+  EXPECT_EQ(input.repairs.split_vertex_copies, 1u);
+  EXPECT_FALSE(input.has_file_vertex_order());
+  EXPECT_FALSE(input.has_mesh_vertex(0));
+  EXPECT_EQ(input.vertex_of_file_vertex(0), qiso::Mesh::null_vertex());
+  EXPECT_EQ(input.unreferenced_point(0), qiso::Point_3(9, 9, 9));
+  EXPECT_EQ(input.mesh_vertex_count(13), 2u);
+  EXPECT_EQ(input.mesh_vertex_count(1), 1u);
+  ASSERT_EQ(input.mesh.number_of_vertices(), 26u);
+  ASSERT_EQ(input.file_vertex_of_mesh_vertex.size(), 26u);
+  EXPECT_EQ(input.file_vertex_of_mesh_vertex[25], 13u) << "the copy is appended and stands for file vertex 13";
+  for(std::size_t i = 1; i < 26; ++i) EXPECT_EQ(input.file_vertex_of_mesh_vertex[input.mesh_vertex_of_file_vertex[i]], i);
 }
 
 TEST(InputMesh, PlainOffReaderAgreesWithCgal)

@@ -118,12 +118,14 @@ struct Quasiisothermic_layout_options
   Cone_choice cones = Cone_choice::automatic;
   /// Where automatic cones of positive curvature go.
   Cone_placement cone_placement = Cone_placement::umbilic;
-  /// The lengths of the cone detection (`detect_curvature_line_cones()`).
+  /// The lengths of the cone detection (`detect_curvature_line_cones()`); its
+  /// `min_cone_separation` is raised to the grid spacing.
   Curvature_line_singularity_parameters cone_detection;
   /// The snapping of `place_cones_at_umbilics()`.
   Umbilic_placement_parameters umbilic_placement;
-  /// When the seamless correction folds triangles (automatic cones closer to each other
-  /// than the grid resolves cannot all sit on half-integer points), the cones are detected
+  /// When the seamless correction folds triangles or leaves the grid discontinuous
+  /// (automatic cones closer to each other than the grid resolves cannot all sit on
+  /// half-integer points), the cones are detected
   /// again with the cancellation radius times 8/3 and the smoothing length times 1.5, at
   /// most this many times.
   std::size_t max_cone_detection_coarsenings = 2;
@@ -488,13 +490,25 @@ private:
     split_slivers(options.max_boundary_opposite_angle);
 
     Curvature_line_singularity_parameters detection = options.cone_detection;
+    detection.min_cone_separation = std::max(detection.min_cone_separation, grid_spacing_in_mean_edge_lengths(options.grid));
     const std::size_t max_coarsenings =
       options.cones == Cone_choice::automatic ? options.max_cone_detection_coarsenings : 0;
     for(std::size_t coarsening = 0;; ++coarsening)
     {
       if(options.cones == Cone_choice::automatic) detect_cones(options, detection, coarsening);
-      lay_out(options);
-      const bool folded = report_.seamless && report_.seamless->flipped_triangles > 0;
+      // Cones that no seamless layout can put on the grid together fold triangles or leave
+      // the grid discontinuous: both call for a coarser detection.
+      bool torn = false;
+      try
+      {
+        lay_out(options);
+      }
+      catch(const Seamless_layout_error&)
+      {
+        if(coarsening == max_coarsenings) throw;
+        torn = true;
+      }
+      const bool folded = torn || (report_.seamless && report_.seamless->flipped_triangles > 0);
       if(!folded || coarsening == max_coarsenings) break;
       detection.cancellation_radius *= 8.0 / 3.0;
       detection.smoothing_length *= 1.5;
@@ -649,6 +663,15 @@ private:
     const auto inserted = split_boundary_slivers(tm_, max_opposite_angle, parameters::vertex_point_map(vpm_));
     give_curvature_to(inserted);
     report_.split_boundary_slivers = inserted.size();
+  }
+
+  // The grid spacing of `grid_spacing()` over the mean edge length.
+  double grid_spacing_in_mean_edge_lengths(const Parameterization_options& grid) const
+  {
+    const internal::Indexed_triangle_mesh mesh = internal::make_indexed_triangle_mesh(tm_, parameters::vertex_point_map(vpm_));
+    double area = 0;
+    for(std::size_t f = 0; f < mesh.number_of_faces(); ++f) area += 0.5 * mesh.face_area_normal(int(f)).norm();
+    return mesh.mean_edge_length > 0 ? grid_spacing(area, mesh.mean_edge_length, grid) / mesh.mean_edge_length : 0.0;
   }
 
   // The cones of the curvature line field with the total the boundary angles require, the

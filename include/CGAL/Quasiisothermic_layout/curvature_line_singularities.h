@@ -73,6 +73,12 @@ struct Curvature_line_singularity_parameters
   /// they open to nearly \f$\pi\f$ each in the layout and fold. Such a cone moves to the
   /// nearest interior vertex of at least this many triangles.
   std::size_t min_negative_cone_valence = 5;
+  /// Cones of the same sign closer than this (along edges) are moved apart, the one with the
+  /// stronger field (farther from an umbilic) to the nearest free interior vertex this far
+  /// from the others of its sign. A seamless layout puts two cones of one sign at least
+  /// \f$1/\sqrt2\f$ grid units apart; closer, the correction must tear them apart and folds
+  /// the triangles between them. About a grid spacing (the pipeline sets it so).
+  double min_cone_separation = 2.0;
   /// Relative residual of the conjugate gradient solve of the smoothing.
   double solver_tolerance = 1e-10;
   /// The largest number of conjugate gradient iterations of the smoothing.

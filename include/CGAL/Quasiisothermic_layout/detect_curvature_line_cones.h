@@ -63,6 +63,10 @@ struct Curvature_line_cones
   /// Cones removed to reconcile the total with the required one (see detect_curvature_line_cones()).
   int removed = 0;
   int added = 0; ///< cones added for the same reason
+  /// Cones moved away from a cone of the same sign (`Curvature_line_singularity_parameters::min_cone_separation`).
+  int separated = 0;
+  /// Pairs of a \f$+\pi\f$ and a \f$-\pi\f$ cone cancelled on a closed surface for an even number of \f$+\pi\f$ cones.
+  int cancelled_pairs = 0;
 };
 
 namespace internal {
@@ -190,7 +194,8 @@ public:
   std::vector<int> cone_sign;            ///< per vertex: +1, -1 or 0
   std::vector<char> has_umbilic;         ///< per vertex: whether its cone's umbilic was located
   std::vector<Eigen::Vector3d> umbilic;  ///< that umbilic
-  int cancelled = 0, moved_inwards = 0, relocated = 0, moved_to_higher_valence = 0, removed = 0, added = 0;
+  int cancelled = 0, moved_inwards = 0, relocated = 0, moved_to_higher_valence = 0, removed = 0, added = 0,
+      separated = 0, cancelled_pairs = 0;
 
   Curvature_line_cone_detection(const Face_connection& c, const Singularity_analysis& analysis,
                                 const Vertex_curvature_samples& samples, const std::vector<double>& edge_alpha,
@@ -266,6 +271,87 @@ public:
         ++added;
       }
     }
+  }
+
+  /// Step 5: cones of the same sign at least `settings.min_cone_separation` apart: taken
+  /// weakest field first, a cone too near one taken before moves to the nearest free
+  /// interior vertex far enough from all of them (its umbilic is then not where it is).
+  void separate_cones()
+  {
+    const double separation = settings_.min_cone_separation * mesh_.mean_edge_length;
+    if(!(separation > 0)) return;
+    std::vector<int> order;
+    for(std::size_t v = 0; v < mesh_.number_of_vertices(); ++v)
+      if(cone_sign[v] != 0) order.push_back(int(v));
+    std::sort(order.begin(), order.end(), [&](int u, int w) {
+      const double au = a_.vertex_anisotropy[std::size_t(u)], aw = a_.vertex_anisotropy[std::size_t(w)];
+      return au != aw ? au < aw : u < w;
+    });
+    std::vector<int> taken[2]; // by sign: the negative ones, the positive ones
+    std::vector<char> too_near(mesh_.number_of_vertices(), 0);
+    for(int v : order)
+    {
+      const int sign = cone_sign[std::size_t(v)];
+      std::vector<int>& same = taken[sign > 0 ? 1 : 0];
+      if(!same.empty())
+      {
+        const std::vector<int>& near = paths_.run(same, separation);
+        if(paths_.distance(v) < separation)
+        {
+          for(int w : near) too_near[std::size_t(w)] = 1;
+          int free = -1;
+          for(int w : paths_.run({v})) // nearest first
+            if(interior(w) && !is_cone_[std::size_t(w)] && !too_near[std::size_t(w)])
+            {
+              free = w;
+              break;
+            }
+          paths_.run(same, separation);
+          for(int w : paths_.reached()) too_near[std::size_t(w)] = 0;
+          if(free >= 0)
+          {
+            swap_cones(v, free);
+            has_umbilic[std::size_t(free)] = 0;
+            ++separated;
+            v = free;
+          }
+        }
+      }
+      same.push_back(v);
+    }
+  }
+
+  /// Step 6: on a closed surface an even number of +pi cones. The seamless layout puts +pi
+  /// cones on grid edge midpoints and -pi cones on grid points or cell centres, and there
+  /// the transitions around all the cones compose to the identity, which makes the sum of
+  /// their doubled positions even: with an odd number of +pi cones no layout has them all
+  /// where they must be. The +pi and -pi cones nearest each other then cancel.
+  void pair_cones_on_closed_surface()
+  {
+    const std::size_t nv = mesh_.number_of_vertices();
+    if(std::any_of(mesh_.on_border.begin(), mesh_.on_border.end(), [](char b) { return b != 0; })) return;
+    std::vector<int> positive, negative;
+    for(std::size_t v = 0; v < nv; ++v)
+      if(cone_sign[v] != 0) (cone_sign[v] > 0 ? positive : negative).push_back(int(v));
+    if(positive.size() % 2 == 0 || negative.empty()) return;
+    paths_.run(negative);
+    int plus = positive.front();
+    for(int v : positive)
+      if(paths_.distance(v) < paths_.distance(plus)) plus = v;
+    int minus = -1;
+    for(int w : paths_.run({plus})) // nearest first
+      if(cone_sign[std::size_t(w)] < 0)
+      {
+        minus = w;
+        break;
+      }
+    for(int v : {plus, minus})
+    {
+      cone_sign[std::size_t(v)] = 0;
+      is_cone_[std::size_t(v)] = 0;
+      has_umbilic[std::size_t(v)] = 0;
+    }
+    ++cancelled_pairs;
   }
 
 private:
@@ -494,6 +580,13 @@ private:
 ///    boundary, where a small change of the field pushes a singularity out; only when no
 ///    cone of the sign to remove is left is a cone added, at the interior vertex next to the
 ///    boundary vertex whose interior angle was the most ambiguous choice.
+/// 5. Separation: cones of the same sign closer than `settings.min_cone_separation` are
+///    moved apart, the one with the stronger field to the nearest free interior vertex far
+///    enough from the others of its sign.
+/// 6. Parity: on a closed surface the \f$+\pi\f$ cones must be even in number (the seamless
+///    layout puts them on grid edge midpoints, the \f$-\pi\f$ ones on grid points or cell
+///    centres, and the transitions around all the cones compose to the identity); when they
+///    are odd, the \f$+\pi\f$ and \f$-\pi\f$ cones nearest each other cancel.
 ///
 /// In the pipeline (`Quasiisothermic_mesh_layout`): with `Cone_choice::automatic`, after the
 /// boundary slivers are split, with the total of `compute_boundary_angles()`; the positive
@@ -526,6 +619,8 @@ detect_curvature_line_cones(const TriangleMesh& tm, VertexCurvatureMap kmax, Ver
   detection.place_cones_in_clusters();
   detection.localise_cones();
   detection.reconcile(required_curvature_over_pi);
+  detection.separate_cones();
+  detection.pair_cones_on_closed_surface();
 
   Curvature_line_cones<typename boost::graph_traits<TriangleMesh>::vertex_descriptor> result;
   result.field = internal::to_singularities(mesh, handles.vertex_handles, analysis);
@@ -536,6 +631,8 @@ detect_curvature_line_cones(const TriangleMesh& tm, VertexCurvatureMap kmax, Ver
   result.moved_to_higher_valence = detection.moved_to_higher_valence;
   result.removed = detection.removed;
   result.added = detection.added;
+  result.separated = detection.separated;
+  result.cancelled_pairs = detection.cancelled_pairs;
   for(std::size_t v = 0; v < mesh.number_of_vertices(); ++v)
     if(detection.cone_sign[v] != 0)
     {

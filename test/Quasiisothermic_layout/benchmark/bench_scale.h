@@ -37,6 +37,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -64,10 +65,11 @@ inline int off_triangles(const std::string& path)
   return in ? int(faces) : 0;
 }
 
-// Writes the roof of `in` refined 1-to-4, the edge midpoints lifted onto the exact roof
-// (a height field: its parameters are x and y): four times the triangles without the
-// generator's cost, which grows faster than linearly. The fine scale is regular.
-inline void write_refined_roof(const std::string& in, const std::string& out)
+// Writes the triangle mesh of `in` refined 1-to-4, every edge midpoint moved onto the
+// exact surface by `lift`: four times the triangles without the generator's cost, which
+// grows faster than linearly. The fine scale is regular.
+inline void write_refined_off(const std::string& in, const std::string& out,
+                              const std::function<Reference_surfaces::Vec3(const Reference_surfaces::Vec3&)>& lift)
 {
   std::ifstream is(in);
   std::string magic;
@@ -84,17 +86,12 @@ inline void write_refined_roof(const std::string& in, const std::string& out)
     if(degree != 3) throw std::runtime_error(in + " has a face that is not a triangle");
   }
   if(!is) throw std::runtime_error("cannot read " + in);
-  const Reference_surfaces::Surface roof = Reference_surfaces::make_surface("roof");
   std::unordered_map<std::uint64_t, std::size_t> midpoint;
   midpoint.reserve(2 * nf);
   auto middle = [&](std::size_t a, std::size_t b) {
     const std::uint64_t key = std::uint64_t(std::min(a, b)) << 32 | std::uint64_t(std::max(a, b));
     const auto [it, inserted] = midpoint.emplace(key, points.size());
-    if(inserted)
-    {
-      const double x = 0.5 * (points[a].x() + points[b].x()), y = 0.5 * (points[a].y() + points[b].y());
-      points.push_back(roof.position(x, y));
-    }
+    if(inserted) points.push_back(lift(0.5 * (points[a] + points[b])));
     return it->second;
   };
   std::ofstream os(out);
@@ -113,6 +110,63 @@ inline void write_refined_roof(const std::string& in, const std::string& out)
   for(const auto& p : points) os << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
   for(const auto& t : refined) os << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
   if(!os) throw std::runtime_error("cannot write " + out);
+}
+
+// The roof of `in` refined 1-to-4 on the exact roof (a height field: its parameters are x, y).
+inline void write_refined_roof(const std::string& in, const std::string& out)
+{
+  const Reference_surfaces::Surface roof = Reference_surfaces::make_surface("roof");
+  write_refined_off(in, out, [&](const Reference_surfaces::Vec3& m) { return roof.position(m.x(), m.y()); });
+}
+
+// The OFF file of the roof ("roof") or of the closed ellipsoid with semi-axes 1.5, 1.2, 0.8
+// ("closed-ellipsoid") with about `requested` triangles in `work`, written by the generator
+// unless it is there; above 400k, when the quarter size is there, that mesh refined 1-to-4 on
+// the exact surface. Empty when it cannot be written.
+inline fs::path reference_file(const fs::path& work, const std::string& surface, int requested,
+                               const std::string& generator)
+{
+  const bool closed = surface == "closed-ellipsoid";
+  const std::string stem = closed ? "closed_ellipsoid_" : "scale_roof_";
+  const fs::path off = work / (stem + std::to_string(requested) + ".off");
+  const fs::path quarter = work / (stem + std::to_string(requested / 4) + ".off");
+  if(!fs::exists(off) && requested > 400000 && fs::exists(quarter))
+  {
+    std::cerr << "benchmark: refining " << quarter.string() << " 1-to-4\n";
+    const std::string part = off.string() + ".part";
+    const Measurement g = measure_in_child([&](std::map<std::string, double>&) {
+      if(closed)
+      {
+        const Reference_surfaces::Vec3 axes(1.5, 1.2, 0.8); // onto the ellipsoid along the ray from its centre
+        write_refined_off(quarter.string(), part, [&](const Reference_surfaces::Vec3& m) {
+          return Reference_surfaces::Vec3(m / axes.cwiseInverse().cwiseProduct(m).norm());
+        });
+      }
+      else
+        write_refined_roof(quarter.string(), part);
+    });
+    if(!g.ok)
+    {
+      std::cerr << "benchmark: refinement failed: " << g.error << '\n';
+      return {};
+    }
+    fs::rename(part, off);
+  }
+  if(!fs::exists(off))
+  {
+    std::cerr << "benchmark: writing a " << surface << " with about " << requested << " triangles\n";
+    const std::string part = off.string() + ".part";
+    // A closed mesh has F = 2V - 4; the roof's border costs ~4%.
+    const long vertices = closed ? long(requested / 2 + 2) : long(requested * 0.5225);
+    const Measurement g = measure_process({generator, surface, std::to_string(vertices), part});
+    if(!g.ok)
+    {
+      std::cerr << "benchmark: qiso_reference_mesh failed: " << g.error << '\n';
+      return {};
+    }
+    fs::rename(part, off);
+  }
+  return off;
 }
 
 // One factorization of the cotangent Laplacian of the mesh in `off`, reading included in
@@ -182,34 +236,8 @@ inline void run(const Config& config, Table& table)
 
   for(int requested : config.triangle_counts)
   {
-    const fs::path off = work / ("scale_roof_" + std::to_string(requested) + ".off");
-    const fs::path quarter = work / ("scale_roof_" + std::to_string(requested / 4) + ".off");
-    if(!fs::exists(off) && requested > 400000 && fs::exists(quarter))
-    {
-      std::cerr << "benchmark: scale: refining " << quarter.string() << " 1-to-4\n";
-      const std::string part = off.string() + ".part";
-      const Measurement g =
-        measure_in_child([&](std::map<std::string, double>&) { write_refined_roof(quarter.string(), part); });
-      if(!g.ok)
-      {
-        std::cerr << "benchmark: scale: refinement failed: " << g.error << '\n';
-        continue;
-      }
-      fs::rename(part, off);
-    }
-    if(!fs::exists(off))
-    {
-      std::cerr << "benchmark: scale: writing a roof with about " << requested << " triangles\n";
-      const std::string part = off.string() + ".part";
-      const Measurement g = measure_process(
-        {generator, "roof", std::to_string(long(requested * 0.5225)), part}); // the border costs ~4%
-      if(!g.ok)
-      {
-        std::cerr << "benchmark: scale: qiso_reference_mesh failed: " << g.error << '\n';
-        continue;
-      }
-      fs::rename(part, off);
-    }
+    const fs::path off = reference_file(work, "roof", requested, generator);
+    if(off.empty()) continue;
     const int T = off_triangles(off.string());
     std::cerr << "benchmark: scale: " << T << " triangles\n";
     const fs::path out = work / "scale_out";

@@ -7,6 +7,10 @@
 //
 //   qiso_benchmark [--triangles N,N,...] [--section NAME]... [--work DIR] [--qiso PATH]
 //
+// Sections: curvature, conformal, cones, remesh, s_isothermic, scale (whole processes on the
+// roof against CGAL's parameterizers), closed (the layout stage on a closed ellipsoid against
+// the roof disk, with its memory exponent). Without --section, all of them.
+//
 // --qiso runs another qiso binary in the whole-process rows (e.g. a copy, so that a
 // rebuild during a long run does not change the program measured).
 
@@ -19,6 +23,7 @@
 #include "bench_remesh.h"
 #include "bench_s_isothermic.h"
 #include "bench_scale.h"
+#include "bench_closed.h"
 
 #include <algorithm>
 #include <cstdlib>

@@ -4,11 +4,12 @@
 // libFuzzer target: qiso's reader and input checks, then the first stages of the package's
 // pipeline.
 //
-// The first byte of an input selects the format (0: OFF, 1: OBJ, 2: PLY, modulo 3); the
-// rest is the file's content. An input is fine when it is refused with an Input_error; an
+// The first byte of an input selects the format (0: OFF, 1: OBJ, 2: PLY, 3: STL, modulo 4);
+// the rest is the file's content. An input is fine when it is refused with an Input_error; an
 // accepted input must be the checked disk qiso promises (triangulated, valid, one boundary
-// loop, Euler characteristic 1, finite coordinates, no zero-area triangle, a consistent
-// file-to-mesh vertex map). Accepted meshes then go through the stages of
+// loop, Euler characteristic 1, finite coordinates, no zero-area triangle, consistent maps
+// between file and mesh vertices: file vertices of no face have no mesh vertex and keep
+// their position, split copies of a vertex come after the others). Accepted meshes then go through the stages of
 // Quasiisothermic_mesh_layout up to QISO_FUZZ_LAST_STAGE; it may refuse with a
 // std::runtime_error or a std::invalid_argument (qiso's one-line errors), while any other
 // exception, a sanitizer report, a crash or a timeout is a finding.
@@ -85,14 +86,41 @@ void check_accepted(const qiso::Input_mesh& input)
     if(CGAL::collinear(m.point(m.source(h)), m.point(m.target(h)), m.point(m.target(m.next(h)))))
       finding("no zero-area triangle");
   }
-  if(input.mesh_vertex_of_file_vertex.size() != input.file_vertices) finding("a mesh vertex per file vertex");
+  const qiso::Input_repairs& r = input.repairs;
+  if(input.mesh_vertex_of_file_vertex.size() != input.file_vertices) finding("a mesh vertex entry per file vertex");
   if(input.file_vertex_of_mesh_vertex.size() != m.number_of_vertices()) finding("a file vertex per mesh vertex");
+  std::size_t unreferenced = 0;
+  std::vector<char> reached_vertex(m.number_of_vertices(), 0);
   for(std::size_t i = 0; i < input.file_vertices; ++i)
   {
     const std::size_t v = input.mesh_vertex_of_file_vertex[i];
+    if(v == qiso::Input_mesh::no_mesh_vertex)
+    {
+      if(unreferenced >= input.unreferenced_points.size() || input.unreferenced_points[unreferenced].first != i)
+        finding("the position of every file vertex of no face, in file order");
+      ++unreferenced;
+      continue;
+    }
     if(v >= m.number_of_vertices()) finding("mesh vertex index in range");
     if(input.file_vertex_of_mesh_vertex[v] > i) finding("representative is the first duplicate");
+    reached_vertex[v] = 1;
   }
+  if(unreferenced != r.unreferenced_vertices || unreferenced != input.unreferenced_points.size())
+    finding("unreferenced vertices counted");
+  // The mesh vertices no file vertex maps to are the copies of split vertices, at the end.
+  const std::size_t originals = m.number_of_vertices() - r.split_vertex_copies;
+  if(r.split_vertex_copies > m.number_of_vertices() || (r.split_vertex_copies > 0) != (r.split_non_manifold_vertices > 0))
+    finding("split vertices counted");
+  for(std::size_t v = 0; v < m.number_of_vertices(); ++v)
+  {
+    if(bool(reached_vertex[v]) != (v < originals)) finding("the split copies after the other mesh vertices");
+    if(v >= originals && input.mesh_vertex_count(input.file_vertex_of_mesh_vertex[v]) < 2)
+      finding("a split copy stands for a split file vertex");
+  }
+  if(input.has_file_vertex_order())
+    for(std::size_t i = 0; i < input.file_vertices; ++i)
+      if(input.mesh_vertex_of_file_vertex[i] != i || m.number_of_vertices() != input.file_vertices)
+        finding("file vertex order when nothing was merged, left out or split");
 }
 
 #if QISO_FUZZ_STAGES
@@ -121,8 +149,8 @@ void run_stages(qiso::Input_mesh& input)
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {
   if(size < 1) return 0;
-  static const char* const formats[] = {"off", "obj", "ply"};
-  const std::string format = formats[data[0] % 3];
+  static const char* const formats[] = {"off", "obj", "ply", "stl"};
+  const std::string format = formats[data[0] % 4];
   const std::string content(reinterpret_cast<const char*>(data + 1), size - 1);
   qiso::Input_mesh input;
   try

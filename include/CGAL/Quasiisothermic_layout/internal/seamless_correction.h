@@ -1069,9 +1069,49 @@ private:
     report_.boundary_directions_exact = residual <= 1e-10;
     rounding.round_cones(cone_targets_, parameters_.max_rounding_combinations);
     report_.rounded_translations = rounding.round_translations(translation_targets_, 1e-9 * std::max(1.0, extent_));
-    const Eigen::VectorXd z = rounding.solution();
+    solution_ = rounding.solution();
+    shift_ = rounding.shift();
+    set_corrected();
+  }
+
+  void set_corrected()
+  {
     corrected_.assign(cut_.number_of_wedges(), Vec::Zero());
-    for(std::size_t w = 0; w < corrected_.size(); ++w) corrected_[w] = wedge_point_[w].value(z) + rounding.shift();
+    for(std::size_t w = 0; w < corrected_.size(); ++w) corrected_[w] = wedge_point_[w].value(solution_) + shift_;
+  }
+
+  // The rounding decides through the Schur complement of the targets, whose conditioning
+  // the unfolding rounds degrade (they stiffen the energy between nearby cones): targets
+  // that the others determine then come out near their integers, not at them, and the grid
+  // tears. So the solution is solved once more with every target held at its rounded value
+  // by a row of the sparse system, exact up to its round-off when the values are consistent.
+  void hold_rounded_targets()
+  {
+    const std::size_t rows = rows_.size();
+    auto hold = [&](const Grid_target& t, const Vec& value) {
+      Affine_point p = *component_point_[std::size_t(t.component / 2)];
+      p.constant -= value - t.gamma * shift_;
+      if(!add_row(p, Vec(1, 0)) || !add_row(p, Vec(0, 1)))
+        throw Seamless_layout_error("the seamless correction cannot be solved: its integer constraints are inconsistent");
+    };
+    for(const Grid_target& t : cone_targets_)
+      hold(t, nearest_half_integer_point(corrected_[std::size_t(t.wedge)], t.parity));
+    for(const Grid_target& t : translation_targets_)
+    {
+      const Vec value = component_point_[std::size_t(t.component / 2)]->value(solution_) + t.gamma * shift_;
+      hold(t, Vec(std::round(value.x()), std::round(value.y())));
+    }
+    Solver system = make_system();
+    assemble_energy(system);
+    if(!system.factorize(1e4)) throw Seamless_layout_error("the seamless correction cannot be solved");
+    Eigen::MatrixXd z;
+    double residual = 0;
+    const Eigen::MatrixXd values = Eigen::Map<const Eigen::VectorXd>(row_value_.data(), Eigen::Index(row_value_.size()));
+    if(!system.solve(force_, values, z, residual)) throw Seamless_layout_error("the seamless correction cannot be solved");
+    solution_ = z.col(0);
+    set_corrected();
+    rows_.resize(rows);
+    row_value_.resize(rows);
   }
 
   // Where the correction folds triangles that are unfolded in the input, the weights of
@@ -1106,16 +1146,19 @@ private:
   // grow and the correction is solved again, at most `max_unfolding_rounds` times.
   void solve()
   {
-    Solver system = make_system();
-    rows_ = std::vector<Row>(); // release
     face_weight_.assign(faces_.size(), 1.0);
-    for(std::size_t round = 0;; ++round)
     {
-      assemble_energy(system);
-      solve_rounded(system);
-      report_.unfolding_rounds = round;
-      if(round == parameters_.max_unfolding_rounds || !raise_weights_at_folds()) break;
+      Solver system = make_system();
+      for(std::size_t round = 0;; ++round)
+      {
+        assemble_energy(system);
+        solve_rounded(system);
+        report_.unfolding_rounds = round;
+        if(round == parameters_.max_unfolding_rounds || !raise_weights_at_folds()) break;
+      }
     }
+    if(!(seam_defect(corrected_) <= 1e-10 * std::max(1.0, extent_))) hold_rounded_targets();
+    rows_ = std::vector<Row>(); // release
   }
 
   // The measures of the report.
@@ -1199,6 +1242,8 @@ private:
   int blocks_ = 0;
   std::vector<Row> rows_;
   std::vector<double> row_value_;
+  Eigen::VectorXd solution_; // the reduced unknowns of the corrected layout
+  Vec shift_ = Vec::Zero();  // and its translation
   std::vector<Grid_target> cone_targets_, translation_targets_;
   std::vector<const Affine_point*> component_point_; // per pair of target components
 
