@@ -9,9 +9,10 @@
 #   merging exact duplicate vertices) must run through every stage with valid outputs,
 #   unless qiso refuses it for a reason that is not about topology and is listed in
 #   ACCEPTED_REFUSALS (e.g. zero-area triangles it cannot repair);
-# - another connected manifold of genus 0 (with holes, or closed) that qiso accepts must
-#   give valid outputs as a disk does; one it refuses must be refused cleanly (the method
-#   takes these surfaces, and the sweep counts how many go through);
+# - another manifold of genus 0 (with holes, or closed, or several components each of genus
+#   0, which qiso lays out one by one) that qiso accepts must give valid outputs as a disk
+#   does; one it refuses must be refused cleanly (the method takes these surfaces, and the
+#   sweep counts how many go through);
 # - any other mesh must be refused cleanly: exit code 1, one line on stderr, no output.
 # A crash, a hang (per-mesh time limit), invalid output, inner-quad S-isothermic residuals
 # above 1e-4 after optimisation, a successful run that prints anything but the warnings of
@@ -272,7 +273,22 @@ def topology_of_file(path):
     loops = len({broot(a) for e in boundary for a in e})
     chi = len(used) - len(edge_faces) + len(soup)
     if components != 1:
-        return "%d components%s" % (components, repaired), points, faces
+        # qiso lays out each component on its own: every one must be of genus 0.
+        chis, component_loops = defaultdict(int), defaultdict(set)
+        component_of_vertex = {}
+        for i, f in enumerate(soup):
+            chis[root(i)] += 1
+            for v in f:
+                component_of_vertex[v] = root(i)
+        for v, c in component_of_vertex.items():
+            chis[c] += 1
+        for (a, b), fs in edge_faces.items():
+            chis[root(fs[0])] -= 1
+            if len(fs) == 1:
+                component_loops[root(fs[0])].add(broot(a))
+        if all(chis[c] == 2 - len(component_loops[c]) for c in chis):
+            return "genus 0, %d components%s" % (components, repaired), points, faces
+        return "%d components, not all of genus 0%s" % (components, repaired), points, faces
     if loops == 1 and chi == 1:
         return "disk" + repaired, points, faces
     if chi == 2 - loops:

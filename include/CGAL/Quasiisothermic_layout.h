@@ -6,7 +6,8 @@
 #ifndef CGAL_QUASIISOTHERMIC_LAYOUT_H
 #define CGAL_QUASIISOTHERMIC_LAYOUT_H
 
-// The pipeline.
+// The pipeline, on one surface and on each connected component of a mesh.
+#include <CGAL/Quasiisothermic_layout/Connected_component_layouts.h>
 #include <CGAL/Quasiisothermic_layout/Quasiisothermic_mesh_layout.h>
 #include <CGAL/Quasiisothermic_layout/Surface_topology.h>
 

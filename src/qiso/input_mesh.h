@@ -93,7 +93,8 @@ struct Input_repairs
   std::size_t repaired_degenerate_faces = 0; // zero-area triangles removed by flips or boundary cuts
 };
 
-/// The checked input: a triangulated, manifold, connected, oriented surface of genus 0.
+/// The checked input: a triangulated, manifold, oriented surface, each connected component of
+/// genus 0.
 ///
 /// The file's vertices are its vertex records (OFF, OBJ, PLY) or the distinct corner
 /// positions of its facets in the order of their first occurrence (STL). When nothing was
@@ -1175,8 +1176,17 @@ inline bool build_mesh(const std::vector<Point_3>& points, const std::vector<Pol
   return true;
 }
 
-/// The connected components of the faces of `mesh`, across its edges.
-inline std::size_t count_components(const Mesh& mesh)
+/// The topology of one connected component of a mesh.
+struct Component_topology
+{
+  std::size_t vertices = 0, edges = 0, faces = 0, boundary_loops = 0;
+  long long euler_characteristic() const { return (long long)vertices - (long long)edges + (long long)faces; }
+  long long genus() const { return (2 - (long long)boundary_loops - euler_characteristic()) / 2; }
+};
+
+/// The connected components of the faces of `mesh`, across its edges, numbered by their
+/// first face (as the layout numbers them), with their topology.
+inline std::vector<Component_topology> component_topologies(const Mesh& mesh)
 {
   std::vector<int> component(mesh.number_of_faces(), -1);
   int components = 0;
@@ -1201,7 +1211,22 @@ inline std::size_t count_components(const Mesh& mesh)
     }
     ++components;
   }
-  return std::size_t(components);
+  std::vector<Component_topology> t(static_cast<std::size_t>(components));
+  auto of = [&](Mesh::Halfedge_index h) -> Component_topology& {
+    return t[std::size_t(component[mesh.face(mesh.is_border(h) ? mesh.opposite(h) : h)])];
+  };
+  for(auto f : faces(mesh)) ++t[std::size_t(component[f])].faces;
+  for(auto e : edges(mesh)) ++of(mesh.halfedge(e)).edges;
+  for(auto v : vertices(mesh))
+    if(!mesh.is_isolated(v)) ++of(mesh.halfedge(v)).vertices;
+  std::vector<char> seen(mesh.number_of_halfedges(), 0);
+  for(auto h : halfedges(mesh))
+  {
+    if(!mesh.is_border(h) || seen[h]) continue;
+    ++of(h).boundary_loops;
+    for(auto g : CGAL::halfedges_around_face(h, mesh)) seen[g] = 1;
+  }
+  return t;
 }
 
 /// The closed chains of border halfedges of `mesh`.
@@ -1591,21 +1616,24 @@ private:
       throw Input_error(at_ + ": could not build a polygon mesh from the faces");
   }
 
-  /// One component of genus 0, with any number of boundary loops: the surfaces the method
-  /// takes (a disk, a disk with holes, a closed surface).
+  /// Every component of genus 0, with any number of boundary loops: the surfaces the method
+  /// takes (a disk, a disk with holes, a closed surface); the components of several are
+  /// laid out one by one.
   void check_genus_zero_topology() const
   {
-    const std::size_t components = count_components(mesh_);
-    const std::size_t loops = count_boundary_loops(mesh_);
-    const long long chi = euler_characteristic(mesh_);
-    if(components > 1)
-      throw Input_error(at_ + " has " + std::to_string(components) +
-                        " connected components; the method takes one surface at a time");
-    const long long genus = (2 - (long long)loops - chi) / 2;
-    if(genus != 0)
-      throw Input_error(at_ + " has genus " + std::to_string(genus) + " (" + std::to_string(loops) + " boundary loop" +
-                        (loops == 1 ? "" : "s") + ", Euler characteristic " + std::to_string(chi) +
-                        "); the method takes surfaces of genus 0");
+    const std::vector<Component_topology> components = component_topologies(mesh_);
+    for(std::size_t c = 0; c < components.size(); ++c)
+    {
+      const Component_topology& t = components[c];
+      if(t.genus() == 0) continue;
+      const std::string which = components.size() == 1 ? at_
+                                                       : at_ + ": component " + std::to_string(c + 1) + " of " +
+                                                           std::to_string(components.size()) + " (" +
+                                                           std::to_string(t.faces) + " faces)";
+      throw Input_error(which + " has genus " + std::to_string(t.genus()) + " (" + std::to_string(t.boundary_loops) +
+                        " boundary loop" + (t.boundary_loops == 1 ? "" : "s") + ", Euler characteristic " +
+                        std::to_string(t.euler_characteristic()) + "); the method takes surfaces of genus 0");
+    }
   }
 
   /// A bounding box diagonal of at least the minimal extent, far from underflow.

@@ -78,6 +78,12 @@ public:
     array_.push_back(std::move(value));
   }
   std::size_t size() const { return kind_ == Kind::array ? array_.size() : object_.size(); }
+  bool boolean() const { return boolean_; }                                    ///< of a boolean
+  long long integer() const { return integer_; }                               ///< of an integer
+  const std::vector<Json>& items() const { return array_; }                    ///< of an array
+  const std::vector<std::pair<std::string, Json>>& members() const { return object_; } ///< of an object
+  /// The same JSON text.
+  bool operator==(const Json& other) const { return dump() == other.dump(); }
 
   void write(std::ostream& os, int indent = 0) const
   {

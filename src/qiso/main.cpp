@@ -1,9 +1,10 @@
 // Copyright (c) 2026 The Quasiisothermic_layout authors.
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
-// qiso: quasiisothermic quad layout of a triangulated disk, from the command line. It
-// reads and checks a mesh, runs the package's pipeline (Quasiisothermic_mesh_layout) up to
-// the requested stage, and writes the results and report.json into OUTDIR, all or nothing.
+// qiso: quasiisothermic quad layout of a triangulated surface, from the command line. It
+// reads and checks a mesh, runs the package's pipeline (Quasiisothermic_mesh_layout) on each
+// of its connected components (Connected_component_layouts) up to the requested stage, and
+// writes the results and report.json into OUTDIR, all or nothing.
 
 #include "cone_file.h"
 #include "input_mesh.h"
@@ -83,8 +84,8 @@ int run(const Options& options)
   Input_mesh input = read_input_mesh(path);
   const Input_description description = describe(input);
   const QL::Quasiisothermic_layout_options layout_options = qiso::layout_options(options);
-  Layout layout(input.mesh);
-  if(layout_options.cones == QL::Cone_choice::given) layout.set_cones(read_cone_file(options.cones, input));
+  Component_layouts layouts(input.mesh);
+  if(layout_options.cones == QL::Cone_choice::given) layouts.set_cones(read_cone_file(options.cones, input));
   report["input"] = internal::input_json(input, description);
   report["options"] = internal::options_json(options);
   report["seconds"]["read"] = reading.seconds();
@@ -93,29 +94,38 @@ int run(const Options& options)
   Stage_monitor monitor(progress);
   try
   {
-    layout.compute(layout_options, monitor);
+    layouts.compute(layout_options, monitor);
   }
   catch(const std::invalid_argument& e) // the mesh is not one the method can take
   {
     throw Input_error("'" + path + "': " + e.what());
   }
-  const Layout_report& result = layout.report();
 
   const Stopwatch writing;
-  write_outputs(out, layout, input, description);
-  add_layout_report(report, result, input, description, layout_options, options.cones);
-  for(QL::Pipeline_stage s : result.stages_run)
+  const Vertex_numbering numbering(input, layouts);
+  write_outputs(out, layouts, input, numbering, description);
+  add_layouts_report(report, layouts, numbering, description, layout_options, options.cones);
+  std::vector<std::string> warnings;
+  for(std::size_t c = 0; c < layouts.number_of_components(); ++c)
   {
-    report["seconds"][QL::stage_name(s)] = result.seconds(s);
-    report["peak_memory_mib"][QL::stage_name(s)] = monitor.peak_memory().at(s);
+    const Layout_report& result = layouts.report(c);
+    for(QL::Pipeline_stage s : result.stages_run)
+    {
+      Json& seconds = report["seconds"][QL::stage_name(s)];
+      seconds = (c == 0 ? 0.0 : seconds.number()) + result.seconds(s);
+      report["peak_memory_mib"][QL::stage_name(s)] = monitor.peak_memory().at(s);
+    }
+    const std::string component =
+      layouts.number_of_components() == 1 ? "" : "component " + std::to_string(c + 1) + ": ";
+    for(const std::string& w : result.warnings) warnings.push_back(component + w);
   }
   report["seconds"]["write"] = writing.seconds();
   report["seconds"]["total"] = total.seconds();
   report["peak_memory_mib"]["total"] = peak_memory_mib();
-  for(const std::string& w : result.warnings) report["warnings"].push_back(w);
+  for(const std::string& w : warnings) report["warnings"].push_back(w);
   out.write("report.json", [&](std::ostream& os) { os << report.dump(); });
   out.commit();
-  for(const std::string& w : result.warnings) std::cerr << "qiso: warning: " << w << '\n';
+  for(const std::string& w : warnings) std::cerr << "qiso: warning: " << w << '\n';
   return 0;
 }
 

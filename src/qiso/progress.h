@@ -8,7 +8,7 @@
 #ifndef QISO_PROGRESS_H
 #define QISO_PROGRESS_H
 
-#include <CGAL/Quasiisothermic_layout/Quasiisothermic_mesh_layout.h>
+#include <CGAL/Quasiisothermic_layout/Connected_component_layouts.h>
 
 #include <cstdio>
 #include <iostream>
@@ -41,16 +41,29 @@ public:
   {
     if(enabled_) std::fprintf(stderr, " %.2f s\n", seconds);
   }
+  void end_line()
+  {
+    if(enabled_) std::cerr << '\n';
+  }
 
 private:
   bool enabled_;
 };
 
-/// The package's visitor: a progress line per stage, and the peak memory at its end.
-class Stage_monitor : public CGAL::Quasiisothermic_layout::Quasiisothermic_layout_visitor
+/// The package's visitor: a progress line per component of several and per stage, and the
+/// peak memory at the end of each stage (of its last component).
+class Stage_monitor : public CGAL::Quasiisothermic_layout::Connected_component_layouts_visitor
 {
 public:
   explicit Stage_monitor(Progress& progress) : progress_(progress) {}
+
+  void component_started(std::size_t component, std::size_t components, std::size_t faces) override
+  {
+    if(components == 1) return;
+    progress_.begin("component " + std::to_string(component + 1) + " of " + std::to_string(components) + " (" +
+                    std::to_string(faces) + " faces)");
+    progress_.end_line();
+  }
 
   void stage_started(CGAL::Quasiisothermic_layout::Pipeline_stage stage) override
   {

@@ -14,8 +14,12 @@
 #include "options.h"
 
 #include <algorithm>
+#include <cmath>
+#include <functional>
+#include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace qiso {
 
@@ -28,15 +32,67 @@ struct Input_description
   QL::Surface_topology topology;
 };
 
-/// The number of a mesh vertex in qiso's outputs (cones.txt, report.json): its vertex in the
-/// input file (for the copies of a split non-manifold vertex, the vertex they were split
-/// from). The vertices the package inserted come after the file's vertices, in the order of
-/// their insertion, as they come after the input's vertices in layout.obj.
-inline std::size_t output_vertex_index(const Input_mesh& input, Mesh::Vertex_index v)
+/// The numbers of the vertices of the components' meshes in qiso's outputs. A vertex of the
+/// input has, in cones.txt and report.json, its vertex in the input file (for the copies of
+/// a split non-manifold vertex, the vertex they were split from), and in layout.obj its
+/// position in the repaired mesh. The vertices the layouts inserted come after the input's,
+/// component after component, each component's in the order of their insertion.
+class Vertex_numbering
 {
-  const std::size_t i = std::size_t(v), read = input.file_vertex_of_mesh_vertex.size();
-  return i < read ? input.file_vertex_of_mesh_vertex[i] : input.file_vertices + (i - read);
-}
+public:
+  Vertex_numbering(const Input_mesh& input, const Component_layouts& layouts)
+    : input_(input), layouts_(layouts)
+  {
+    for(std::size_t c = 0; c < layouts.number_of_components(); ++c)
+    {
+      const Mesh& mesh = layouts.component_mesh(c);
+      std::size_t own = 0;
+      for(Mesh::Vertex_index v : mesh.vertices()) own += layouts.input_vertex(c, v) != Mesh::null_vertex() ? 1 : 0;
+      first_inserted_.push_back(inserted_);
+      input_vertices_.push_back(own);
+      inserted_ += mesh.number_of_vertices() - own;
+    }
+  }
+
+  /// Vertices of component `c` that are vertices of the input (the others were inserted).
+  std::size_t input_vertices(std::size_t c) const { return input_vertices_[c]; }
+  /// Vertices the layouts inserted, over all components.
+  std::size_t inserted_vertices() const { return inserted_; }
+
+  /// The number of vertex `v` of component `c` in cones.txt and report.json.
+  std::size_t output_index(std::size_t c, Mesh::Vertex_index v) const
+  {
+    const Mesh::Vertex_index w = layouts_.input_vertex(c, v);
+    return w != Mesh::null_vertex() ? input_.file_vertex_of_mesh_vertex[std::size_t(w)]
+                                    : input_.file_vertices + inserted_index(c, v);
+  }
+  /// Its position among the vertices of layout.obj, from 0.
+  std::size_t mesh_position(std::size_t c, Mesh::Vertex_index v) const
+  {
+    const Mesh::Vertex_index w = layouts_.input_vertex(c, v);
+    return w != Mesh::null_vertex() ? std::size_t(w) : input_.file_vertex_of_mesh_vertex.size() + inserted_index(c, v);
+  }
+  /// `output_index()` of component `c`.
+  std::function<std::size_t(Mesh::Vertex_index)> output_index_of(std::size_t c) const
+  {
+    return [this, c](Mesh::Vertex_index v) { return output_index(c, v); };
+  }
+
+private:
+  // Inserted vertices come after a component's own ones in its mesh.
+  std::size_t inserted_index(std::size_t c, Mesh::Vertex_index v) const
+  {
+    return first_inserted_[c] + (std::size_t(v) - input_vertices_[c]);
+  }
+
+  const Input_mesh& input_;
+  const Component_layouts& layouts_;
+  std::vector<std::size_t> first_inserted_, input_vertices_;
+  std::size_t inserted_ = 0;
+};
+
+/// The number in cones.txt and report.json of a vertex of one layout's mesh.
+using Output_vertex_index = std::function<std::size_t(Mesh::Vertex_index)>;
 
 namespace internal {
 
@@ -188,7 +244,7 @@ inline Json cone_detection_json(const QL::Cone_detection_report<Mesh::Vertex_ind
   return r;
 }
 
-inline Json cones_json(const Layout_report& report, const Input_mesh& input, const std::string& source)
+inline Json cones_json(const Layout_report& report, const Output_vertex_index& vertex_index, const std::string& source)
 {
   Json c = Json::object();
   c["source"] = source;
@@ -199,7 +255,7 @@ inline Json cones_json(const Layout_report& report, const Input_mesh& input, con
   for(const auto& cone : report.cones)
   {
     Json item = Json::array();
-    item.push_back(output_vertex_index(input, cone.vertex));
+    item.push_back(vertex_index(cone.vertex));
     item.push_back(cone.curvature_over_pi);
     list.push_back(item);
   }
@@ -267,6 +323,7 @@ inline Json seamless_json(const QL::Seamless_layout_report& s, double log_scale_
   r["flipped_triangles_before"] = s.flipped_triangles_before;
   r["flipped_triangles"] = s.flipped_triangles;
   r["unfolding_rounds"] = s.unfolding_rounds;
+  r["untangled_vertices"] = s.untangled_vertices;
   r["log_scale_refit_rms"] = log_scale_refit_rms;
   r["seconds"] = s.seconds;
   return r;
@@ -286,7 +343,7 @@ inline Json modulus_json(const QL::Modulus_statistics& modulus)
   return m;
 }
 
-inline Json remesh_json(const Layout_report& report, const Input_mesh& input, double input_mean_edge_length,
+inline Json remesh_json(const Layout_report& report, const Output_vertex_index& vertex_index, double input_mean_edge_length,
                         const QL::Quad_extraction_options& options)
 {
   const auto& q = report.quad_extraction;
@@ -316,11 +373,12 @@ inline Json remesh_json(const Layout_report& report, const Input_mesh& input, do
   r["removed_border_faces"] = q.removed_border_faces;
   r["max_border_chord_deviation"] = q.max_border_chord_deviation;
   r["max_uv_rounding"] = q.max_uv_rounding;
+  r["relayouts"] = report.remesh_relayouts;
   Json cones = Json::array();
   for(const auto& c : q.cones)
   {
     Json j = Json::object();
-    j["vertex"] = output_vertex_index(input, c.vertex);
+    j["vertex"] = vertex_index(c.vertex);
     j["curvature_over_pi"] = c.curvature_over_pi;
     if(c.is_quad_mesh_vertex) j["quad_mesh_vertex_valence"] = c.valence_or_sides;
     else j["face_sides"] = c.valence_or_sides;
@@ -396,9 +454,10 @@ inline Json s_isothermic_json(const Layout_report& layout)
 
 } // namespace internal
 
-/// The sections of report.json that serialise the package's report, each written when its
-/// stage ran; `cone_source` is the --cones option as given.
-inline void add_layout_report(Json& j, const Layout_report& report, const Input_mesh& input,
+/// The sections of report.json that serialise the report of one layout, each written when
+/// its stage ran; `vertex_index` numbers the vertices of its mesh, `cone_source` is the
+/// --cones option as given.
+inline void add_layout_report(Json& j, const Layout_report& report, const Output_vertex_index& vertex_index,
                               const Input_description& description, const QL::Quasiisothermic_layout_options& options,
                               const std::string& cone_source)
 {
@@ -407,18 +466,180 @@ inline void add_layout_report(Json& j, const Layout_report& report, const Input_
   if(report.ran(Pipeline_stage::layout))
   {
     j["boundary"] = internal::boundary_json(report);
-    j["cones"] = internal::cones_json(report, input, cone_source);
+    j["cones"] = internal::cones_json(report, vertex_index, cone_source);
     j["conformal"] = internal::conformal_json(report.parameterization.conformal);
     j["layout"] = internal::layout_json(report.parameterization);
     if(report.seamless) j["seamless"] = internal::seamless_json(*report.seamless, report.log_scale_refit_rms);
     j["modulus"] = internal::modulus_json(report.modulus);
   }
   if(report.ran(Pipeline_stage::remesh))
-    j["remesh"] = internal::remesh_json(report, input, description.mean_edge_length, options.quad_extraction);
+    j["remesh"] = internal::remesh_json(report, vertex_index, description.mean_edge_length, options.quad_extraction);
   if(report.ran(Pipeline_stage::optimize)) j["s_isothermic"] = internal::s_isothermic_json(report);
   Json stages = Json::array();
   for(Pipeline_stage s : report.stages_run) stages.push_back(QL::stage_name(s));
   j["stages_run"] = stages;
+}
+
+namespace internal {
+
+// ---- several components: the top level gathers the components' sections ------------------
+// The rules are those of report_json.md, "Several components".
+
+inline bool contains(const std::string& text, const char* word) { return text.find(word) != std::string::npos; }
+
+// Whether the key's values add up over the components: counts, times and the totals of
+// Gauss-Bonnet. Intensive figures (means, scales, parameters) do not.
+inline bool is_summed(const std::string& key, const Json& value)
+{
+  if(value.kind() == Json::Kind::integer) return key != "degree" && key != "rings";
+  const bool time = key == "seconds" || (key.size() > 8 && key.compare(key.size() - 8, 8, "_seconds") == 0);
+  return time || key == "cells" ||
+         key == "gauss_bonnet_residual" || contains(key, "curvature_over_pi");
+}
+
+// Histories side by side, step by step: the sum (the maximum for a largest residual), a
+// history that ended counting with its last value.
+inline Json gather_histories(const std::string& key, const std::vector<const Json*>& values)
+{
+  std::size_t length = 0;
+  for(const Json* v : values) length = std::max(length, v->size());
+  std::vector<double> gathered(length, 0.0);
+  const bool largest = contains(key, "max");
+  for(std::size_t i = 0; i < length; ++i)
+    for(const Json* v : values)
+    {
+      if(v->size() == 0) continue;
+      const double x = v->items()[std::min(i, v->size() - 1)].number();
+      gathered[i] = largest ? std::max(gathered[i], x) : gathered[i] + x;
+    }
+  return Json(gathered);
+}
+
+inline Json gather_numbers(const std::string& key, const std::vector<const Json*>& values)
+{
+  const bool integers =
+    std::all_of(values.begin(), values.end(), [](const Json* v) { return v->kind() == Json::Kind::integer; });
+  const bool largest = contains(key, "max"), smallest = !largest && contains(key, "min");
+  double x = values[0]->number();
+  long long n = values[0]->integer();
+  for(std::size_t i = 1; i < values.size(); ++i)
+  {
+    const double y = values[i]->number();
+    const long long m = values[i]->integer();
+    x = largest ? std::max(x, y) : smallest ? std::min(x, y) : x + y;
+    n = largest ? std::max(n, m) : smallest ? std::min(n, m) : n + m;
+  }
+  return integers ? Json(n) : Json(x);
+}
+
+inline std::optional<Json> gather(const std::string& path, const std::vector<const Json*>& values);
+
+// The members of objects, key by key over the components that have the key; a root mean
+// square with its count combines as one.
+inline std::optional<Json> gather_objects(const std::string& path, const std::vector<const Json*>& values)
+{
+  Json j = Json::object();
+  std::vector<std::string> keys;
+  for(const Json* v : values)
+    for(const auto& member : v->members())
+      if(std::find(keys.begin(), keys.end(), member.first) == keys.end()) keys.push_back(member.first);
+  for(const std::string& key : keys)
+  {
+    std::vector<const Json*> those;
+    for(const Json* v : values)
+      if(const Json* m = v->find(key)) those.push_back(m);
+    if(std::optional<Json> g = gather(path.empty() ? key : path + "." + key, those)) j[key] = *g;
+  }
+  const bool root_mean_squares = std::all_of(values.begin(), values.end(), [](const Json* v) {
+    return v->find("rms") && v->find("count");
+  });
+  if(root_mean_squares)
+  {
+    double squares = 0;
+    for(const Json* v : values) squares += v->find("count")->number() * std::pow(v->find("rms")->number(), 2);
+    const double count = j.find("count")->number();
+    j["rms"] = count > 0 ? std::sqrt(squares / count) : 0.0;
+  }
+  if(j.size() == 0) return std::nullopt;
+  return j;
+}
+
+/// One key of the components' sections at the top level, by the rule of its kind; nothing
+/// when it has no meaningful value for the whole mesh.
+inline std::optional<Json> gather(const std::string& path, const std::vector<const Json*>& values)
+{
+  const std::string key = path.substr(path.rfind('.') + 1);
+  const Json::Kind kind = values[0]->kind();
+  const bool same_kind =
+    std::all_of(values.begin(), values.end(), [&](const Json* v) { return v->kind() == kind; });
+  const bool numbers = std::all_of(values.begin(), values.end(), [](const Json* v) {
+    return v->kind() == Json::Kind::integer || v->kind() == Json::Kind::number;
+  });
+  if(numbers && (contains(key, "max") || contains(key, "min") || is_summed(key, *values[0])))
+    return gather_numbers(key, values);
+  if(same_kind && kind == Json::Kind::object) return gather_objects(path, values);
+  if(same_kind && kind == Json::Kind::array)
+  {
+    if(contains(path, "history")) return gather_histories(key, values);
+    Json all = Json::array();
+    for(const Json* v : values)
+      for(const Json& item : v->items()) all.push_back(item);
+    return all;
+  }
+  if(same_kind && kind == Json::Kind::boolean)
+    return Json(std::all_of(values.begin(), values.end(), [](const Json* v) { return v->boolean(); }));
+  if(std::all_of(values.begin(), values.end(), [&](const Json* v) { return *v == *values[0]; })) return *values[0];
+  return std::nullopt;
+}
+
+// What report.json says of component `c` beside the sections of its layout.
+inline Json component_json(const Component_layouts& layouts, std::size_t c, const Vertex_numbering& numbering)
+{
+  Json j = Json::object();
+  const QL::Surface_topology& t = layouts.topology(c);
+  j["vertices"] = numbering.input_vertices(c);
+  j["triangles"] = layouts.number_of_faces(c);
+  j["boundary_loops"] = t.boundary_loops;
+  j["euler_characteristic"] = t.euler_characteristic;
+  return j;
+}
+
+} // namespace internal
+
+/// The sections of report.json that serialise the layouts: with one component, those of its
+/// layout; with several, the `components` array of each one's, and at the top level what
+/// they make together (report_json.md, "Several components").
+inline void add_layouts_report(Json& j, const Component_layouts& layouts, const Vertex_numbering& numbering,
+                               const Input_description& description, const QL::Quasiisothermic_layout_options& options,
+                               const std::string& cone_source)
+{
+  const std::size_t n = layouts.number_of_components();
+  if(n == 1)
+  {
+    add_layout_report(j, layouts.report(0), numbering.output_index_of(0), description, options, cone_source);
+    return;
+  }
+  Json components = Json::array();
+  for(std::size_t c = 0; c < n; ++c)
+  {
+    Json one = internal::component_json(layouts, c, numbering);
+    add_layout_report(one, layouts.report(c), numbering.output_index_of(c), description, options, cone_source);
+    for(QL::Pipeline_stage s : layouts.report(c).stages_run) one["seconds"][QL::stage_name(s)] = layouts.report(c).seconds(s);
+    for(const std::string& w : layouts.report(c).warnings) one["warnings"].push_back(w);
+    components.push_back(one);
+  }
+  for(const char* section : {"curvature", "boundary", "cones", "conformal", "layout", "seamless", "modulus", "remesh",
+                             "s_isothermic"})
+  {
+    std::vector<const Json*> values;
+    for(const Json& one : components.items())
+      if(const Json* v = one.find(section)) values.push_back(v);
+    if(values.empty()) continue;
+    if(std::optional<Json> g = internal::gather(section, values)) j[section] = *g;
+  }
+  if(j.find("modulus")) j["modulus"] = internal::modulus_json(combined_modulus(layouts));
+  j["stages_run"] = *components.items()[0].find("stages_run");
+  j["components"] = components;
 }
 
 } // namespace qiso

@@ -94,6 +94,45 @@ Soup grid(int n, double scale = 1.0)
   return s;
 }
 
+// A torus of n x n quads, each split in two, around the z axis; without the quad (0, 0)
+// when `holed`: one boundary loop.
+Soup torus(int n, bool holed)
+{
+  Soup s;
+  for(int j = 0; j < n; ++j)
+    for(int i = 0; i < n; ++i)
+    {
+      const double u = 2 * M_PI * i / n, v = 2 * M_PI * j / n;
+      s.points.push_back({(2 + std::cos(v)) * std::cos(u), (2 + std::cos(v)) * std::sin(u), std::sin(v)});
+    }
+  for(int j = 0; j < n; ++j)
+    for(int i = 0; i < n; ++i)
+    {
+      if(holed && i == 0 && j == 0) continue;
+      const long long a = j * n + i, b = j * n + (i + 1) % n, c = ((j + 1) % n) * n + (i + 1) % n,
+                      d = ((j + 1) % n) * n + i;
+      s.faces.push_back({a, b, c});
+      s.faces.push_back({a, c, d});
+    }
+  return s;
+}
+
+// Adds `part`, moved by `dx` along x, to `s`: another connected component.
+void add_component(Soup& s, const Soup& part, double dx)
+{
+  const long long offset = (long long)s.points.size();
+  for(auto p : part.points)
+  {
+    p[0] += dx;
+    s.points.push_back(p);
+  }
+  for(auto f : part.faces)
+  {
+    for(auto& v : f) v += offset;
+    s.faces.push_back(f);
+  }
+}
+
 // The same grid as quads.
 Soup quad_grid(int n)
 {
@@ -702,32 +741,74 @@ TEST_F(Cli, NonManifoldVertex)
 {
   // Two triangles of a bow-tie meet at vertex 2 only, inside a larger disk elsewhere.
   const std::string bowtie = "OFF\n5 2 0\n0 0 0\n1 0 0\n0.5 0.5 0\n0 1 0\n1 1 0\n3 0 1 2\n3 2 4 3\n";
-  // Split into one vertex per fan, the bow-tie falls apart (vertices of no face aside).
-  expect_refused(file("bowtie.off", bowtie), {"2 connected components"});
+  // Split into one vertex per fan, the bow-tie falls apart into two triangles (vertices of
+  // no face aside), each too small to be laid out: refused by its number.
+  expect_refused(file("bowtie.off", bowtie), {"component 1 of 2 (1 face)", "too few"});
   Soup s = grid(4);
   // Glue a triangle to the corner vertex 24 of the grid by that vertex only.
   s.points.push_back({2, 2, 0});
   s.points.push_back({2, 1.5, 0});
   s.faces.push_back({24, 26, 25});
-  expect_refused(file("corner_bowtie.obj", to_obj(s)), {"2 connected components"});
+  expect_refused(file("corner_bowtie.obj", to_obj(s)), {"component 2 of 2 (1 face)", "too few"});
 }
 
 TEST_F(Cli, TwoComponents)
 {
-  Soup s = grid(4);
-  const Soup t = grid(2, 0.25);
-  const long long offset = (long long)s.points.size();
-  for(auto p : t.points)
+  // Two saddle grids apart, the second at half the size: each laid out on its own, the
+  // outputs hold both.
+  Soup s = grid(8);
+  add_component(s, grid(8, 0.5), 3);
+  expect_accepted(file("two.off", to_off(s)), "two");
+  const fs::path out = dir / "two";
+  const std::string report = slurp(out / "report.json");
+  EXPECT_EQ(report_integer(report, "components"), 2);
+  // components[]: one object per component, with its vertices and triangles.
+  const std::regex component("\"vertices\": ([0-9]+),\\s*\"triangles\": ([0-9]+)");
+  std::vector<std::pair<long long, long long>> sizes;
+  for(std::sregex_iterator it(report.begin(), report.end(), component), end; it != end; ++it)
+    sizes.emplace_back(std::stoll((*it)[1]), std::stoll((*it)[2]));
+  ASSERT_EQ(sizes.size(), 2u) << report;
+  EXPECT_EQ(sizes[0], std::make_pair(81LL, 128LL));
+  EXPECT_EQ(sizes[1], std::make_pair(81LL, 128LL));
+  const auto rows = read_curvature_ply(out / "curvature.ply");
+  ASSERT_EQ(rows.size(), s.points.size()) << "one row per input vertex";
+  for(std::size_t i = 0; i < rows.size(); ++i)
+    for(int k = 0; k < 3; ++k) EXPECT_EQ(rows[i][std::size_t(k)], s.points[i][std::size_t(k)]) << "vertex " << i;
+  if(stage_ran(report, "layout"))
   {
-    p[0] += 3;
-    s.points.push_back(p);
+    std::istringstream obj(slurp(out / "layout.obj"));
+    std::size_t v = 0, f = 0;
+    for(std::string line; std::getline(obj, line);)
+    {
+      v += line.rfind("v ", 0) == 0;
+      f += line.rfind("f ", 0) == 0;
+    }
+    EXPECT_GE(v, s.points.size());
+    EXPECT_GE(f, s.faces.size());
   }
-  for(auto f : t.faces)
+  if(stage_ran(report, "remesh"))
   {
-    for(auto& v : f) v += offset;
-    s.faces.push_back(f);
+    // The quad mesh has faces on both grids: x in [-1, 1] and in [2.5, 3.5].
+    std::istringstream obj(slurp(out / "quads.obj"));
+    std::size_t left = 0, right = 0, faces = 0;
+    for(std::string line; std::getline(obj, line);)
+    {
+      if(line.rfind("f ", 0) == 0) ++faces;
+      if(line.rfind("v ", 0) != 0) continue;
+      const double x = std::stod(line.substr(2));
+      (x < 1.5 ? left : right) += 1;
+    }
+    EXPECT_GT(left, 0u);
+    EXPECT_GT(right, 0u);
+    EXPECT_EQ((long long)faces, report_integer(report, "faces")) << "remesh.faces: the sum over the components";
   }
-  expect_refused(file("two.off", to_off(s)), {"2 connected components"});
+}
+
+TEST_F(Cli, ComponentOfGenusOne)
+{
+  Soup s = grid(8);
+  add_component(s, torus(8, false), 10);
+  expect_refused(file("grid_and_torus.off", to_off(s)), {"component 2 of 2 (128 faces)", "genus 1", "surfaces of genus 0"});
 }
 
 TEST_F(Cli, Annulus)
@@ -750,25 +831,8 @@ TEST_F(Cli, Annulus)
 
 TEST_F(Cli, GenusWithBoundary)
 {
-  // A torus (8 x 8 quads, each split) with one quad removed: one boundary loop, genus 1.
-  Soup s;
-  const int n = 8;
-  for(int j = 0; j < n; ++j)
-    for(int i = 0; i < n; ++i)
-    {
-      const double u = 2 * M_PI * i / n, v = 2 * M_PI * j / n;
-      s.points.push_back({(2 + std::cos(v)) * std::cos(u), (2 + std::cos(v)) * std::sin(u), std::sin(v)});
-    }
-  for(int j = 0; j < n; ++j)
-    for(int i = 0; i < n; ++i)
-    {
-      if(i == 0 && j == 0) continue;
-      const long long a = j * n + i, b = j * n + (i + 1) % n, c = ((j + 1) % n) * n + (i + 1) % n,
-                      d = ((j + 1) % n) * n + i;
-      s.faces.push_back({a, b, c});
-      s.faces.push_back({a, c, d});
-    }
-  expect_refused(file("holed_torus.off", to_off(s)), {"genus 1", "1 boundary loop", "surfaces of genus 0"});
+  // A torus with one quad removed: one boundary loop, genus 1.
+  expect_refused(file("holed_torus.off", to_off(torus(8, true))), {"genus 1", "1 boundary loop", "surfaces of genus 0"});
 }
 
 TEST_F(Cli, NonOrientable)

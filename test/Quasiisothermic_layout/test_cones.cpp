@@ -889,7 +889,8 @@ struct Layout_result
 /// Cones from the exact field (the positive ones at vertices inserted at their umbilics, as
 /// qiso places them, unless `at_vertices`), the layout with them, and its seamless correction.
 Layout_result seamless_layout(Field_mesh& m, Halfedge_uv& uv, Mesh::Property_map<edge_descriptor, bool>& seam,
-                              double spacing, bool at_vertices = false)
+                              double spacing, bool at_vertices = false,
+                              const std::function<void()>& before_correction = {})
 {
   Layout_result r;
   std::vector<double> theta(m.mesh.number_of_vertices());
@@ -909,6 +910,7 @@ Layout_result seamless_layout(Field_mesh& m, Halfedge_uv& uv, Mesh::Property_map
   QL::Quasiisothermic_parameterization<Mesh> parameterization(options);
   r.parameterization = parameterization.parameterize(m.mesh, m.alpha, r.cones, uv, log_scale, seam);
   r.modulus_before = QL::compute_modulus(m.mesh, m.alpha, uv);
+  if(before_correction) before_correction();
   r.seamless = QL::make_seamless(m.mesh, uv, seam, r.cones);
   r.modulus_after = QL::compute_modulus(m.mesh, m.alpha, uv);
   return r;
@@ -981,6 +983,54 @@ TEST(SeamlessLayout, TransitionsConesAndBoundaryOnTheReferenceSurfaces)
       EXPECT_EQ(s.seam_edges, 0u);
       EXPECT_LE(s.max_displacement, 1e-9) << name << ": nothing to correct";
     }
+  }
+}
+
+TEST(SeamlessLayout, TrianglesFoldedInTheInputComeOutUnfolded)
+{
+  // The conformal layout of a sliver can come out folded. Here interior vertices off the
+  // cut and the cones are moved across the opposite side of one of their triangles, folding
+  // it: the correction fits each folded triangle to its mirror image and untangles what the
+  // unfolding rounds leave, so every triangle comes out positive, the layout still seamless.
+  const Reference_mesh ref = make_reference_mesh("paraboloid", 3000);
+  Field_mesh m(ref);
+  auto uv = m.mesh.add_property_map<Mesh::Halfedge_index, Kernel::Point_2>("h:uv").first;
+  auto seam = m.mesh.add_property_map<edge_descriptor, bool>("e:seam", false).first;
+  std::size_t folded = 0;
+  auto fold_some_triangles = [&] {
+    std::set<vertex_descriptor> near_cut_or_cone;
+    for(edge_descriptor e : m.mesh.edges())
+      if(get(seam, e))
+        for(int i = 0; i < 2; ++i)
+          for(vertex_descriptor w : CGAL::vertices_around_target(m.mesh.vertex(e, i), m.mesh)) near_cut_or_cone.insert(w);
+    for(vertex_descriptor v : m.mesh.vertices())
+    {
+      if(folded == 5) break;
+      if(m.mesh.is_border(v) || near_cut_or_cone.count(v) || v.idx() % 97 != 0) continue;
+      const auto h = m.mesh.halfedge(v);
+      if(m.mesh.is_border(h)) continue;
+      // v to the mirror image of its position across the opposite side of face(h).
+      const Vec2 a = corner(uv, m.mesh.next(h)), b = corner(uv, m.mesh.prev(h)), p = corner(uv, h);
+      const Vec2 side = (b - a).normalized(), r = p - a;
+      const Vec2 mirrored = a + 2 * r.dot(side) * side - r;
+      for(auto g : CGAL::halfedges_around_target(h, m.mesh))
+        if(!m.mesh.is_border(g)) put(uv, g, Kernel::Point_2(mirrored.x(), mirrored.y()));
+      ++folded;
+    }
+  };
+  const Layout_result r = seamless_layout(m, uv, seam, 0, false, fold_some_triangles);
+  ASSERT_EQ(folded, 5u);
+  ASSERT_FALSE(r.cones.empty());
+  EXPECT_GE(r.seamless.flipped_triangles_before, folded);
+  EXPECT_EQ(r.seamless.flipped_triangles, 0u);
+  EXPECT_LE(r.seamless.max_seam_defect, 1e-6);
+  EXPECT_LE(largest_transition_defect(m.mesh, uv, seam), 1e-6);
+  for(auto f : m.mesh.faces())
+  {
+    const auto h = m.mesh.halfedge(f);
+    const Vec2 p0 = corner(uv, h), p1 = corner(uv, m.mesh.next(h)), p2 = corner(uv, m.mesh.prev(h));
+    const Vec2 e1 = p1 - p0, e2 = p2 - p0;
+    EXPECT_GT(e1.x() * e2.y() - e1.y() * e2.x(), 0) << "face " << f;
   }
 }
 

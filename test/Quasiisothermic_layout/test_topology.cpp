@@ -12,6 +12,7 @@
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Surface_mesh.h>
 
 #include <gtest/gtest.h>
@@ -19,9 +20,11 @@
 #include "reference_surfaces.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <random>
 #include <map>
+#include <set>
 #include <memory>
 #include <string>
 #include <vector>
@@ -276,4 +279,260 @@ TEST(Topology, SameLayoutAfterReindexing)
   for(std::size_t k = 0; k < cones[0].size(); ++k)
     EXPECT_LE((cones[0][k] - cones[1][k]).norm(), 0.02 * ref.bbox_diagonal()) << "cone " << k;
   EXPECT_NEAR(modulus[0], modulus[1], 0.25 * modulus[0] + 1e-4);
+}
+
+// ---------------------------------------------------------------------------------------
+// A mesh of several connected components: each laid out on its own.
+
+namespace {
+
+// `parts` in one mesh, part k translated by `k * shift` along x, in the order given.
+Reference_mesh side_by_side(const std::vector<const Reference_mesh*>& parts, double shift)
+{
+  Reference_mesh joined;
+  joined.name = "side-by-side";
+  for(std::size_t k = 0; k < parts.size(); ++k)
+  {
+    const int offset = int(joined.points.size());
+    for(const Vec3& p : parts[k]->points) joined.points.push_back(p + Vec3(double(k) * shift, 0, 0));
+    for(auto t : parts[k]->triangles)
+    {
+      for(int& v : t) v += offset;
+      joined.triangles.push_back(t);
+    }
+  }
+  return joined;
+}
+
+// The mesh of `ref` built as Connected_component_layouts builds a component's copy, so
+// that the two runs see the same mesh.
+Mesh soup_mesh(const Reference_mesh& ref)
+{
+  std::vector<Kernel::Point_3> points;
+  for(const Vec3& p : ref.points) points.emplace_back(p.x(), p.y(), p.z());
+  std::vector<std::vector<std::size_t>> triangles;
+  for(const auto& t : ref.triangles) triangles.push_back({std::size_t(t[0]), std::size_t(t[1]), std::size_t(t[2])});
+  Mesh mesh;
+  CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, triangles, mesh);
+  return mesh;
+}
+
+// What a comparison of two layouts looks at: cone positions and curvatures, the modulus,
+// the grid and the sizes of the quad and S-isothermic meshes.
+struct Layout_figures
+{
+  std::vector<std::pair<Kernel::Point_3, int>> cones;
+  double modulus_mean = 0, modulus_max = 0, grid_spacing = 0;
+  std::size_t quads = 0, quad_vertices = 0, s_isothermic_faces = 0, incircles = 0;
+};
+
+template <class Layout>
+Layout_figures figures_of(const Layout& layout)
+{
+  Layout_figures f;
+  const auto& r = layout.report();
+  for(const auto& k : r.cones) f.cones.emplace_back(layout.mesh().point(k.vertex), k.curvature_over_pi);
+  f.modulus_mean = r.modulus.mean;
+  f.modulus_max = r.modulus.max;
+  f.grid_spacing = r.parameterization.grid_spacing;
+  f.quads = num_faces(layout.quad_mesh());
+  f.quad_vertices = num_vertices(layout.quad_mesh());
+  f.s_isothermic_faces = num_faces(layout.s_isothermic_mesh());
+  f.incircles = layout.incircles().size();
+  return f;
+}
+
+// The same figures: exactly with `tolerance` 0, else up to that relative difference.
+void expect_same_figures(const Layout_figures& a, const Layout_figures& b, const std::string& what, double tolerance = 0)
+{
+  auto near = [&](double x, double y) { return std::abs(x - y) <= tolerance * std::max(std::abs(x), std::abs(y)); };
+  ASSERT_EQ(a.cones.size(), b.cones.size()) << what;
+  for(std::size_t k = 0; k < a.cones.size(); ++k)
+  {
+    EXPECT_LE(std::sqrt(CGAL::squared_distance(a.cones[k].first, b.cones[k].first)), tolerance) << what << ": cone " << k;
+    EXPECT_EQ(a.cones[k].second, b.cones[k].second) << what << ": cone " << k;
+  }
+  EXPECT_TRUE(near(a.modulus_mean, b.modulus_mean)) << what << ": " << a.modulus_mean << " " << b.modulus_mean;
+  EXPECT_TRUE(near(a.modulus_max, b.modulus_max)) << what << ": " << a.modulus_max << " " << b.modulus_max;
+  EXPECT_TRUE(near(a.grid_spacing, b.grid_spacing)) << what << ": " << a.grid_spacing << " " << b.grid_spacing;
+  EXPECT_EQ(a.quads, b.quads) << what;
+  EXPECT_EQ(a.quad_vertices, b.quad_vertices) << what;
+  EXPECT_EQ(a.s_isothermic_faces, b.s_isothermic_faces) << what;
+  EXPECT_EQ(a.incircles, b.incircles) << what;
+}
+
+using Component_layouts = QL::Connected_component_layouts<Mesh>;
+
+// Every one of the `vertices` and `faces` of the input is in exactly one component and back.
+void expect_bijective_maps(const Mesh& input, std::size_t vertices, std::size_t faces, const Component_layouts& layouts)
+{
+  std::size_t component_vertices = 0, component_faces = 0;
+  for(std::size_t c = 0; c < layouts.number_of_components(); ++c)
+  {
+    for(auto v : layouts.component_mesh(c).vertices())
+    {
+      const auto w = layouts.input_vertex(c, v);
+      if(w == Mesh::null_vertex()) continue; // inserted by the layout
+      ++component_vertices;
+      EXPECT_EQ(layouts.component_vertex(w), std::make_pair(c, v));
+      EXPECT_EQ(input.point(w), layouts.component_mesh(c).point(v));
+    }
+    for(auto f : layouts.component_mesh(c).faces())
+    {
+      const auto g = layouts.input_face(c, f);
+      if(g == Mesh::null_face()) continue;
+      ++component_faces;
+      EXPECT_EQ(layouts.component_face(g), std::make_pair(c, f));
+    }
+  }
+  EXPECT_EQ(component_vertices, vertices);
+  EXPECT_EQ(component_faces, faces);
+}
+
+} // namespace
+
+TEST(Components, EachComponentIsLaidOutAsAlone)
+{
+  // A disk with two lemons and a closed ellipsoid with four umbilics, apart in one mesh.
+  const Reference_mesh& disk = reference("paraboloid", 1200);
+  const Reference_mesh& ellipsoid = reference("closed-ellipsoid", 1200);
+  const Reference_mesh joined = side_by_side({&disk, &ellipsoid}, 5.0);
+  Mesh mesh;
+  Reference_surfaces::copy_to_polygon_mesh(joined, mesh);
+  Component_layouts layouts(mesh);
+  ASSERT_EQ(layouts.number_of_components(), 2u);
+  EXPECT_EQ(layouts.number_of_faces(0), disk.triangles.size());
+  EXPECT_EQ(layouts.topology(0).boundary_loops, 1u);
+  EXPECT_EQ(layouts.topology(1).boundary_loops, 0u);
+  layouts.compute();
+  EXPECT_EQ(mesh.number_of_vertices(), joined.points.size()) << "the input mesh is not changed";
+  expect_bijective_maps(mesh, joined.points.size(), joined.triangles.size(), layouts);
+
+  // Each alone, with the options the component had (the grid spacing of the whole mesh).
+  std::size_t quads = 0, optimised = 0, incircles = 0;
+  for(std::size_t c = 0; c < 2; ++c)
+  {
+    Reference_mesh alone = c == 0 ? disk : ellipsoid;
+    for(Vec3& p : alone.points) p += Vec3(double(c) * 5.0, 0, 0);
+    Mesh alone_mesh = soup_mesh(alone);
+    QL::Quasiisothermic_mesh_layout<Mesh> layout(alone_mesh);
+    layout.compute(layouts.options(c));
+    expect_same_figures(figures_of(layouts.layout(c)), figures_of(layout), "component " + std::to_string(c));
+    EXPECT_EQ(layouts.quad_faces(c).size(), num_faces(layout.quad_mesh()));
+    quads += num_faces(layout.quad_mesh());
+    optimised += num_faces(layout.s_isothermic_mesh());
+    incircles += layout.incircles().size();
+  }
+  EXPECT_EQ(figures_of(layouts.layout(0)).cones.size(), 2u) << "the paraboloid's two lemons";
+  EXPECT_EQ(figures_of(layouts.layout(1)).cones.size(), 4u) << "the ellipsoid's four umbilics";
+  // The same up to the mean edge length the boundary sliver splits changed.
+  EXPECT_NEAR(layouts.report(0).parameterization.grid_spacing, layouts.report(1).parameterization.grid_spacing,
+              1e-3 * layouts.report(0).parameterization.grid_spacing)
+    << "one grid on both components";
+  EXPECT_EQ(num_faces(layouts.quad_mesh()), quads);
+  EXPECT_EQ(num_faces(layouts.s_isothermic_mesh()), optimised);
+  EXPECT_EQ(layouts.incircles().size(), incircles);
+  EXPECT_TRUE(CGAL::is_valid_polygon_mesh(layouts.s_isothermic_mesh()));
+  // An incircle of the joined mesh is the component's, on the face it was copied to.
+  const auto& circle = layouts.incircles().back();
+  const auto& own = layouts.layout(1).incircles().back();
+  EXPECT_EQ(circle.second.center, own.second.center);
+  EXPECT_EQ(layouts.s_isothermic_faces(1).at(std::size_t(own.first)), circle.first);
+
+  // The components in the other order: the same layouts, numbered the other way (up to the
+  // round-off of the mean edge length summed in another order).
+  Reference_mesh moved = side_by_side({&ellipsoid, &disk}, 0.0);
+  for(std::size_t i = 0; i < ellipsoid.points.size(); ++i) moved.points[i] += Vec3(5.0, 0, 0);
+  Mesh swapped_mesh;
+  Reference_surfaces::copy_to_polygon_mesh(moved, swapped_mesh);
+  Component_layouts swapped_layouts(swapped_mesh);
+  swapped_layouts.compute();
+  for(std::size_t c = 0; c < 2; ++c)
+    expect_same_figures(figures_of(layouts.layout(c)), figures_of(swapped_layouts.layout(1 - c)),
+                        "swapped component " + std::to_string(c), 1e-6);
+
+  // Cones on input vertices, given back: each goes to its component.
+  QL::Quasiisothermic_layout_options options;
+  options.last_stage = QL::Pipeline_stage::layout;
+  options.cone_placement = QL::Cone_placement::nearest_vertex;
+  Mesh found_mesh;
+  Reference_surfaces::copy_to_polygon_mesh(joined, found_mesh);
+  Component_layouts found(found_mesh);
+  found.compute(options);
+  std::vector<QL::Cone<vertex_descriptor>> cones;
+  for(std::size_t c = 0; c < 2; ++c)
+    for(const auto& k : found.report(c).cones) cones.push_back({found.input_vertex(c, k.vertex), k.curvature_over_pi});
+  ASSERT_EQ(cones.size(), 6u);
+  Mesh given_mesh;
+  Reference_surfaces::copy_to_polygon_mesh(joined, given_mesh);
+  Component_layouts given(given_mesh);
+  given.set_cones(cones);
+  options.cones = QL::Cone_choice::given;
+  given.compute(options);
+  for(std::size_t c = 0; c < 2; ++c)
+  {
+    std::set<vertex_descriptor> expected, used;
+    for(const auto& k : cones)
+      if(given.component_vertex(k.vertex).first == c) expected.insert(k.vertex);
+    for(const auto& k : given.report(c).cones) used.insert(given.input_vertex(c, k.vertex));
+    EXPECT_EQ(used, expected) << "component " << c;
+    EXPECT_EQ(expected.size(), c == 0 ? 2u : 4u);
+  }
+}
+
+TEST(Components, OneComponentIsThePipeline)
+{
+  const Reference_mesh& ellipsoid = reference("closed-ellipsoid", 800);
+  Mesh mesh, alone;
+  Reference_surfaces::copy_to_polygon_mesh(ellipsoid, mesh);
+  Reference_surfaces::copy_to_polygon_mesh(ellipsoid, alone);
+  Component_layouts layouts(mesh);
+  ASSERT_EQ(layouts.number_of_components(), 1u);
+  const std::size_t vertices = mesh.number_of_vertices(), faces = mesh.number_of_faces();
+  layouts.compute();
+  QL::Quasiisothermic_mesh_layout<Mesh> layout(alone);
+  layout.compute();
+  expect_same_figures(figures_of(layouts.layout(0)), figures_of(layout), "one component");
+  EXPECT_EQ(&layouts.component_mesh(0), &mesh) << "laid out in place";
+  EXPECT_EQ(mesh.number_of_vertices(), alone.number_of_vertices()) << "the same vertices inserted";
+  EXPECT_EQ(num_faces(layouts.quad_mesh()), num_faces(layout.quad_mesh()));
+  EXPECT_EQ(layouts.incircles().size(), layout.incircles().size());
+  expect_bijective_maps(mesh, vertices, faces, layouts);
+}
+
+TEST(Components, ComponentOfGenusOneIsNamed)
+{
+  // A disk and a closed torus (8 x 8 quads, each split): the torus is refused by its number.
+  const Reference_mesh& disk = reference("paraboloid", 400);
+  Reference_mesh torus;
+  const int n = 8;
+  for(int j = 0; j < n; ++j)
+    for(int i = 0; i < n; ++i)
+    {
+      const double u = 2 * QL::internal::pi * i / n, v = 2 * QL::internal::pi * j / n;
+      torus.points.emplace_back((2 + std::cos(v)) * std::cos(u), (2 + std::cos(v)) * std::sin(u), std::sin(v));
+    }
+  for(int j = 0; j < n; ++j)
+    for(int i = 0; i < n; ++i)
+    {
+      const int a = j * n + i, b = j * n + (i + 1) % n, c = ((j + 1) % n) * n + (i + 1) % n, d = ((j + 1) % n) * n + i;
+      torus.triangles.push_back({a, b, c});
+      torus.triangles.push_back({a, c, d});
+    }
+  Mesh mesh;
+  Reference_surfaces::copy_to_polygon_mesh(side_by_side({&disk, &torus}, 10.0), mesh);
+  Component_layouts layouts(mesh);
+  ASSERT_EQ(layouts.number_of_components(), 2u);
+  EXPECT_EQ(layouts.topology(1).genus, 1);
+  try
+  {
+    layouts.compute();
+    ADD_FAILURE() << "a torus was laid out";
+  }
+  catch(const std::invalid_argument& e)
+  {
+    const std::string message = e.what();
+    EXPECT_EQ(message.rfind("component 2 of 2 (128 faces): ", 0), 0u) << message;
+    EXPECT_NE(message.find("genus 1"), std::string::npos) << message;
+  }
 }

@@ -123,9 +123,9 @@ struct Quasiisothermic_layout_options
   Curvature_line_singularity_parameters cone_detection;
   /// The snapping of `place_cones_at_umbilics()`.
   Umbilic_placement_parameters umbilic_placement;
-  /// When the seamless correction folds triangles or leaves the grid discontinuous
-  /// (automatic cones closer to each other than the grid resolves cannot all sit on
-  /// half-integer points), the cones are detected again with the cancellation radius times
+  /// When the seamless correction folds triangles or leaves the grid discontinuous, or the
+  /// grid cells do not close into a manifold quad mesh (automatic cones closer to each other
+  /// than the grid resolves cannot all sit on half-integer points), the cones are detected again with the cancellation radius times
   /// 8/3 and the smoothing length times 1.5, at most this many times.
   std::size_t max_cone_detection_coarsenings = 2;
   /// The grid: its spacing or the number of cells (`Quasiisothermic_parameterization`).
@@ -198,6 +198,10 @@ struct Quasiisothermic_layout_report
 
   // remesh
   Quad_mesh_extraction_report<VertexDescriptor> quad_extraction; ///< the quad mesh
+  /// The times the layout was redone from a coarser cone detection because its grid cells
+  /// did not close into a manifold quad mesh (the layout's members are then those of the
+  /// last layout, and `stage_seconds` counts the new layouts in the remesh stage).
+  std::size_t remesh_relayouts = 0;
   /// Mean length of the edges of whole (untrimmed) cells of the quad mesh, input units.
   double mean_quad_edge_length = 0;
   long quad_mesh_euler_characteristic = 0; ///< V - E + F of the quad mesh
@@ -488,15 +492,20 @@ private:
     report_.topology = internal::check_genus_zero_surface(internal::make_indexed_triangle_mesh(tm_, parameters::vertex_point_map(vpm_)));
     split_slivers(options.max_boundary_opposite_angle);
 
-    Curvature_line_singularity_parameters detection = options.cone_detection;
-    detection.min_cone_separation = std::max(detection.min_cone_separation, grid_spacing_in_mean_edge_lengths(options.grid));
-    const std::size_t max_coarsenings =
-      options.cones == Cone_choice::automatic ? options.max_cone_detection_coarsenings : 0;
-    for(std::size_t coarsening = 0;; ++coarsening)
+    detection_ = options.cone_detection;
+    detection_.min_cone_separation = std::max(detection_.min_cone_separation, grid_spacing_in_mean_edge_lengths(options.grid));
+    lay_out_from_coarsening(options, 0);
+  }
+
+  // The layout with the cones detected at `first` coarsening, then coarser while the seamless
+  // correction folds triangles or leaves the grid discontinuous (cones that no seamless
+  // layout can put on the grid together), then its refitted scale and its modulus.
+  void lay_out_from_coarsening(const Options& options, std::size_t first)
+  {
+    const std::size_t max_coarsenings = this->max_coarsenings(options);
+    for(coarsening_ = first;; ++coarsening_)
     {
-      if(options.cones == Cone_choice::automatic) detect_cones(options, detection, coarsening);
-      // Cones that no seamless layout can put on the grid together fold triangles or leave
-      // the grid discontinuous: both call for a coarser detection.
+      if(options.cones == Cone_choice::automatic) detect_cones(options, detection_, coarsening_);
       bool torn = false;
       try
       {
@@ -504,13 +513,12 @@ private:
       }
       catch(const Seamless_layout_error&)
       {
-        if(coarsening == max_coarsenings) throw;
+        if(coarsening_ == max_coarsenings) throw;
         torn = true;
       }
       const bool folded = torn || (report_.seamless && report_.seamless->flipped_triangles > 0);
-      if(!folded || coarsening == max_coarsenings) break;
-      detection.cancellation_radius *= 8.0 / 3.0;
-      detection.smoothing_length *= 1.5;
+      if(!folded || coarsening_ == max_coarsenings) break;
+      coarsen(detection_);
     }
     if(report_.seamless)
       report_.log_scale_refit_rms = refit_log_scale(tm_, layout_.uv, layout_.log_scale,
@@ -518,11 +526,40 @@ private:
     report_.modulus = compute_modulus(tm_, curvature_.alpha, layout_.uv, layout_.modulus, directions_defined());
   }
 
+  std::size_t max_coarsenings(const Options& options) const
+  {
+    return options.cones == Cone_choice::automatic ? options.max_cone_detection_coarsenings : 0;
+  }
+
+  static void coarsen(Curvature_line_singularity_parameters& detection)
+  {
+    detection.cancellation_radius *= 8.0 / 3.0;
+    detection.smoothing_length *= 1.5;
+  }
+
+  // A layout whose grid cells do not close into a manifold quad mesh (automatic cones that
+  // the grid does not resolve: two +pi cones in one cell) is laid out again from a coarser
+  // cone detection, as a folded one is.
   void run_remesh_stage(const Options& options)
   {
-    check_seams_match_layout();
-    report_.quad_extraction = extract_quad_mesh(tm_, layout_.uv, layout_.log_scale, quads_, options.quad_extraction,
-                                                parameters::vertex_point_map(vpm_));
+    for(;;)
+    {
+      check_seams_match_layout();
+      try
+      {
+        quads_.clear();
+        report_.quad_extraction = extract_quad_mesh(tm_, layout_.uv, layout_.log_scale, quads_,
+                                                    options.quad_extraction, parameters::vertex_point_map(vpm_));
+        break;
+      }
+      catch(const Quad_extraction_error&)
+      {
+        if(coarsening_ >= max_coarsenings(options)) throw;
+      }
+      ++report_.remesh_relayouts;
+      coarsen(detection_);
+      lay_out_from_coarsening(options, coarsening_ + 1);
+    }
     check_cones_match_layout();
     measure_quad_mesh();
   }
@@ -797,6 +834,8 @@ private:
   Solver_traits solver_traits_;
   std::vector<Cone_type> given_cones_;
   bool given_curvatures_ = false;
+  Curvature_line_singularity_parameters detection_; // of the last cone detection
+  std::size_t coarsening_ = 0;                      // its coarsening
   Report report_;
   Curvature_maps curvature_;
   Curvature_line_singularity_parameters field_settings_; // of the field the layout follows

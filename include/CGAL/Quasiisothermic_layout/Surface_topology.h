@@ -12,13 +12,15 @@ namespace Quasiisothermic_layout {
 /// \ingroup PkgQuasiisothermicLayoutRef
 ///
 /// The topology of a triangulated surface. The layout takes connected surfaces of genus 0:
-/// a disk (one boundary loop), a disk with holes (several), a closed surface (none).
+/// a disk (one boundary loop), a disk with holes (several), a closed surface (none); a mesh
+/// of several, `Connected_component_layouts`.
 struct Surface_topology
 {
   std::size_t components = 0;     ///< connected components of faces (across edges)
   std::size_t boundary_loops = 0; ///< closed chains of border edges
   long long euler_characteristic = 0; ///< \f$\chi = V - E + F\f$
-  /// of a connected orientable surface: \f$(2 - b - \chi)/2\f$ with \f$b\f$ boundary loops
+  /// of an orientable surface, summed over its components: \f$(2c - b - \chi)/2\f$ with
+  /// \f$c\f$ components and \f$b\f$ boundary loops
   long long genus = 0;
 };
 

@@ -275,7 +275,8 @@ public:
 
   /// Step 5: cones of the same sign at least `settings.min_cone_separation` apart: taken
   /// weakest field first, a cone too near one taken before moves to the nearest free
-  /// interior vertex far enough from all of them (its umbilic is then not where it is).
+  /// interior vertex far enough from all of them, within three separations (its umbilic is
+  /// then not where it is); with none there, it stays.
   void separate_cones()
   {
     const double separation = settings_.min_cone_separation * mesh_.mean_edge_length;
@@ -295,19 +296,18 @@ public:
       std::vector<int>& same = taken[sign > 0 ? 1 : 0];
       if(!same.empty())
       {
-        const std::vector<int>& near = paths_.run(same, separation);
+        const std::vector<int> near = paths_.run(same, separation); // a copy: the next run reuses the list
         if(paths_.distance(v) < separation)
         {
           for(int w : near) too_near[std::size_t(w)] = 1;
           int free = -1;
-          for(int w : paths_.run({v})) // nearest first
+          for(int w : paths_.run({v}, 3 * separation)) // nearest first
             if(interior(w) && !is_cone_[std::size_t(w)] && !too_near[std::size_t(w)])
             {
               free = w;
               break;
             }
-          paths_.run(same, separation);
-          for(int w : paths_.reached()) too_near[std::size_t(w)] = 0;
+          for(int w : near) too_near[std::size_t(w)] = 0;
           if(free >= 0)
           {
             swap_cones(v, free);

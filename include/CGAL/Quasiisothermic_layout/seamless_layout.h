@@ -46,6 +46,10 @@ struct Seamless_layout_parameters
   std::size_t max_rounding_combinations = 4096;
   /// At most this many re-solves with larger weights on the triangles the correction folds.
   std::size_t max_unfolding_rounds = 8;
+  /// At most this many sweeps of the local untangling of the folds left after them: a vertex
+  /// of a folded triangle off the cut, the boundary and the cones moves towards the centroid
+  /// of its neighbours when that folds fewer of its triangles.
+  std::size_t max_untangling_sweeps = 50;
 };
 
 /// \ingroup PkgQuasiisothermicLayoutRef
@@ -82,6 +86,7 @@ struct Seamless_layout_report
   std::size_t flipped_triangles = 0;        ///< the same after
   /// Re-solves with larger weights on folded triangles (see `Seamless_layout_parameters`).
   std::size_t unfolding_rounds = 0;
+  std::size_t untangled_vertices = 0; ///< moves of the local untangling of the folds left
   double seconds = 0; ///< wall-clock time
 };
 
@@ -136,6 +141,14 @@ namespace Quasiisothermic_layout {
 /// of least added energy, or greedily when there are too many combinations; then the
 /// translations the cones do not determine are rounded the same way. The transitions hold
 /// exactly by construction: the seam defect is round-off.
+///
+/// Folds. A triangle folded in the input (a sliver the conformal map turned over) is fitted
+/// to its mirror image across its longest side. Where the correction folds triangles, their
+/// weights grow tenfold and it is solved again (`Seamless_layout_parameters::max_unfolding_rounds`,
+/// the weights bounded so that the system keeps the accuracy the rounding needs); the folds
+/// left are untangled locally, vertices moving towards the centroid of their neighbours
+/// (`Seamless_layout_parameters::max_untangling_sweeps`). `Seamless_layout_report::flipped_triangles`
+/// counts what stays folded.
 ///
 /// In the pipeline (`Quasiisothermic_mesh_layout`): when the parameterization has cuts, with the
 /// cones it was made with and the pipeline's solver traits; then `refit_log_scale()`.

@@ -64,9 +64,6 @@ public:
     return reached_;
   }
 
-  /// The vertices the last run reached, nearest first.
-  const std::vector<int>& reached() const { return reached_; }
-
   /// The distance found by the last run, +infinity where it did not reach.
   double distance(int v) const { return distance_[std::size_t(v)]; }
 

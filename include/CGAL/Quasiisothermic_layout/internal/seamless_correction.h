@@ -741,20 +741,43 @@ private:
       Face_data d;
       const halfedge_descriptor h0 = halfedge(f, tm_), h1 = next(h0, tm_), h2 = next(h1, tm_);
       d.wedge = {wedge_of(h0), wedge_of(h1), wedge_of(h2)};
-      const Vec p0 = old_[d.wedge[0]], p1 = old_[d.wedge[1]], p2 = old_[d.wedge[2]];
-      const double twice_area = (p1 - p0).x() * (p2 - p0).y() - (p1 - p0).y() * (p2 - p0).x();
-      d.area = 0.5 * twice_area;
-      if(!(d.area > 0)) ++report_.flipped_triangles_before;
+      std::array<Vec, 3> shape{{old_[d.wedge[0]], old_[d.wedge[1]], old_[d.wedge[2]]}};
+      double twice_area = signed_twice_area(shape);
       if(twice_area == 0) throw std::invalid_argument("the layout has a triangle of zero area");
+      if(twice_area < 0)
+      {
+        ++report_.flipped_triangles_before;
+        unfold(shape);
+        twice_area = -twice_area;
+      }
+      d.area = 0.5 * twice_area;
       // Gradient of the barycentric coordinate of corner k: perpendicular of the opposite side.
       for(int k = 0; k < 3; ++k)
       {
-        const Vec& a = old_[d.wedge[(k + 1) % 3]];
-        const Vec& b = old_[d.wedge[(k + 2) % 3]];
+        const Vec& a = shape[std::size_t((k + 1) % 3)];
+        const Vec& b = shape[std::size_t((k + 2) % 3)];
         d.gradient[k] = Vec(a.y() - b.y(), b.x() - a.x()) / twice_area;
       }
       faces_.push_back(d);
     }
+  }
+
+  static double signed_twice_area(const std::array<Vec, 3>& p)
+  {
+    return (p[1] - p[0]).x() * (p[2] - p[0]).y() - (p[1] - p[0]).y() * (p[2] - p[0]).x();
+  }
+
+  // A triangle folded in the input layout (a sliver that the conformal map turned over) is
+  // fitted to its mirror image across its longest side instead: the same side lengths, the
+  // right orientation, its corner opposite that side on the other side of it.
+  static void unfold(std::array<Vec, 3>& p)
+  {
+    std::size_t k = 0; // the corner opposite the longest side
+    for(std::size_t i = 1; i < 3; ++i)
+      if((p[(i + 1) % 3] - p[(i + 2) % 3]).squaredNorm() > (p[(k + 1) % 3] - p[(k + 2) % 3]).squaredNorm()) k = i;
+    const Vec a = p[(k + 1) % 3], side = (p[(k + 2) % 3] - a).normalized();
+    const Vec r = p[k] - a;
+    p[k] = a + 2 * r.dot(side) * side - r;
   }
 
   // The row `coefficient^T p = 0` of an affine point p; false when it has no unknowns left
@@ -1025,7 +1048,7 @@ private:
     for(std::size_t f = 0; f < faces_.size(); ++f)
     {
       const Face_data& d = faces_[f];
-      const double A = std::abs(d.area) * face_weight_[f];
+      const double A = d.area * face_weight_[f];
       // Coefficients of the four forms on the six coordinates (u0, v0, u1, v1, u2, v2).
       double L[4][6];
       for(int k = 0; k < 3; ++k)
@@ -1114,30 +1137,32 @@ private:
     row_value_.resize(rows);
   }
 
-  // Where the correction folds triangles that are unfolded in the input, the weights of
-  // those triangles and of their neighbours grow tenfold. Returns false when nothing folds.
+  // Where the correction folds triangles, the weights of those triangles and of their
+  // neighbours grow tenfold, up to `max_face_weight`: beyond it the stiffness of the system,
+  // not the weights, decides its solve, which loses the accuracy the rounding of the targets
+  // needs (the grid tore). Returns false when nothing folds or no weight can grow.
   bool raise_weights_at_folds()
   {
+    constexpr double max_face_weight = 1e4;
     std::vector<char> at_fold(corrected_.size(), 0);
     bool folded = false;
     for(const Face_data& d : faces_)
     {
-      const Vec p0 = corrected_[d.wedge[0]], p1 = corrected_[d.wedge[1]], p2 = corrected_[d.wedge[2]];
-      if(d.area > 0 && !((p1 - p0).x() * (p2 - p0).y() - (p1 - p0).y() * (p2 - p0).x() > 0))
-      {
-        folded = true;
-        for(int w : d.wedge) at_fold[std::size_t(w)] = 1;
-      }
+      if(signed_twice_area({{corrected_[d.wedge[0]], corrected_[d.wedge[1]], corrected_[d.wedge[2]]}}) > 0) continue;
+      folded = true;
+      for(int w : d.wedge) at_fold[std::size_t(w)] = 1;
     }
     if(!folded) return false;
+    bool raised = false;
     for(std::size_t f = 0; f < faces_.size(); ++f)
       for(int w : faces_[f].wedge)
         if(at_fold[std::size_t(w)])
         {
-          face_weight_[f] *= 10;
+          raised = raised || face_weight_[f] < max_face_weight;
+          face_weight_[f] = std::min(10 * face_weight_[f], max_face_weight);
           break;
         }
-    return true;
+    return raised;
   }
 
   // The unfolding rounds. The correction minimises a quadratic distortion, which does not
@@ -1159,6 +1184,114 @@ private:
     }
     if(!(seam_defect(corrected_) <= 1e-10 * std::max(1.0, extent_))) hold_rounded_targets();
     rows_ = std::vector<Row>(); // release
+    untangle_folds();
+  }
+
+  // The folds that the unfolding rounds leave (a few triangles next to a cone, typically) are
+  // untangled locally: a vertex of a folded triangle, off the boundary and the cones, moves
+  // towards the centroid of its neighbours, or part of the way, when that leaves fewer of its
+  // triangles folded, up to `max_untangling_sweeps` sweeps. The wedges of a vertex on the cut
+  // move together, each by the move of the first turned by the transitions between them:
+  // the layout stays seamless and the targets stay where they are.
+  void untangle_folds()
+  {
+    std::vector<std::vector<int>> star(corrected_.size());
+    for(std::size_t f = 0; f < faces_.size(); ++f)
+      for(int w : faces_[f].wedge) star[std::size_t(w)].push_back(int(f));
+    const std::vector<std::vector<std::pair<int, int>>> wedges_of_vertex = wedge_turns();
+    auto folded = [&](int f) {
+      const auto& w = faces_[std::size_t(f)].wedge;
+      return !(signed_twice_area({{corrected_[w[0]], corrected_[w[1]], corrected_[w[2]]}}) > 0);
+    };
+    auto folds_at = [&](const std::vector<std::pair<int, int>>& wedges) {
+      std::size_t n = 0;
+      for(const auto& [w, turns] : wedges) n += std::size_t(std::count_if(star[std::size_t(w)].begin(), star[std::size_t(w)].end(), folded));
+      return n;
+    };
+    std::vector<Vec> before;
+    for(std::size_t sweep = 0; sweep < parameters_.max_untangling_sweeps; ++sweep)
+    {
+      bool moved = false, any_fold = false;
+      for(std::size_t f = 0; f < faces_.size(); ++f)
+      {
+        if(!folded(int(f))) continue;
+        any_fold = true;
+        for(int corner : faces_[f].wedge)
+        {
+          const std::vector<std::pair<int, int>>& wedges = wedges_of_vertex[std::size_t(cut_.wedge_vertex[std::size_t(corner)])];
+          if(wedges.empty()) continue; // on the boundary or a cone
+          // The move to the centroid of the neighbours, in the chart of the first wedge.
+          Vec move = Vec::Zero();
+          std::size_t count = 0;
+          for(const auto& [w, turns] : wedges)
+            for(int g : star[std::size_t(w)])
+              for(int u : faces_[std::size_t(g)].wedge)
+                if(u != w)
+                {
+                  move += rotate_quarter_turns(-turns, corrected_[std::size_t(u)] - corrected_[std::size_t(w)]);
+                  ++count;
+                }
+          move /= double(count);
+          before.clear();
+          for(const auto& wt : wedges) before.push_back(corrected_[std::size_t(wt.first)]);
+          const std::size_t folds_before = folds_at(wedges);
+          bool better = false;
+          for(double step = 1; step > 0.1 && !better; step /= 2)
+          {
+            for(std::size_t i = 0; i < wedges.size(); ++i)
+              corrected_[std::size_t(wedges[i].first)] = before[i] + rotate_quarter_turns(wedges[i].second, step * move);
+            better = folds_at(wedges) < folds_before;
+          }
+          if(better)
+          {
+            moved = true;
+            ++report_.untangled_vertices;
+          }
+          else
+            for(std::size_t i = 0; i < wedges.size(); ++i) corrected_[std::size_t(wedges[i].first)] = before[i];
+        }
+      }
+      if(!any_fold || !moved) break;
+    }
+  }
+
+  // Per vertex off the boundary and the cones, its wedges with the quarter turns of the
+  // transition from its first wedge to each (found through the crossings at the vertex);
+  // none for the others.
+  std::vector<std::vector<std::pair<int, int>>> wedge_turns() const
+  {
+    std::vector<std::vector<std::pair<int, int>>> wedges(num_vertices(tm_));
+    std::vector<int> turns(cut_.number_of_wedges(), 0);
+    std::vector<char> reached(cut_.number_of_wedges(), 0);
+    std::vector<std::vector<const Seam_crossing*>> crossings_at(num_vertices(tm_));
+    for(const Seam_crossing& c : crossings_) crossings_at[std::size_t(cut_.wedge_vertex[std::size_t(c.first)])].push_back(&c);
+    std::vector<std::size_t> wedge_count(num_vertices(tm_), 0);
+    for(int v : cut_.wedge_vertex) ++wedge_count[std::size_t(v)];
+    for(std::size_t w = 0; w < cut_.number_of_wedges(); ++w)
+    {
+      const std::size_t v = std::size_t(cut_.wedge_vertex[w]);
+      if(on_border_[v] || cone_curvature_.count(int(v)) || !wedges[v].empty()) continue;
+      reached[w] = 1;
+      std::vector<std::pair<int, int>>& list = wedges[v];
+      list.emplace_back(int(w), 0);
+      for(bool grew = true; grew;) // the crossings at v join its wedges, in any order
+      {
+        grew = false;
+        for(const Seam_crossing* c : crossings_at[v])
+        {
+          const int a = c->first, b = c->second, k = chain_turns_[std::size_t(c->chain)];
+          if(reached[std::size_t(a)] == reached[std::size_t(b)]) continue;
+          if(reached[std::size_t(a)]) turns[std::size_t(b)] = turns[std::size_t(a)] + k;
+          else turns[std::size_t(a)] = turns[std::size_t(b)] - k;
+          const int fresh = reached[std::size_t(a)] ? b : a;
+          reached[std::size_t(fresh)] = 1;
+          list.emplace_back(fresh, turns[std::size_t(fresh)]);
+          grew = true;
+        }
+      }
+      if(list.size() != wedge_count[v]) list.clear(); // wedges the crossings do not join: it stays
+    }
+    return wedges;
   }
 
   // The measures of the report.
@@ -1183,7 +1316,7 @@ private:
     for(std::size_t w = 0; w < corrected_.size(); ++w)
       report_.max_displacement = std::max(report_.max_displacement, (corrected_[w] - old_[w]).norm());
     double weighted = 0, total_area = 0;
-    for(const Face_data& d : faces_) total_area += std::abs(d.area);
+    for(const Face_data& d : faces_) total_area += d.area;
     report_.min_scale = faces_.empty() ? 1 : std::numeric_limits<double>::infinity();
     report_.max_scale = 0;
     for(const Face_data& d : faces_)
@@ -1193,13 +1326,13 @@ private:
       const double a = J(0, 0), b = J(0, 1), c = J(1, 0), e = J(1, 1);
       const double anti = std::hypot(0.5 * (a - e), 0.5 * (b + c)), similar = std::hypot(0.5 * (a + e), 0.5 * (c - b));
       const double mu = similar > 0 ? anti / similar : std::numeric_limits<double>::infinity();
-      weighted += std::abs(d.area) * mu;
+      weighted += d.area * mu;
       report_.max_conformal_distortion = std::max(report_.max_conformal_distortion, mu);
       report_.max_rotation = std::max(report_.max_rotation, std::abs(std::atan2(0.5 * (c - b), 0.5 * (a + e))));
       report_.min_scale = std::min(report_.min_scale, similar);
       report_.max_scale = std::max(report_.max_scale, similar);
-      const Vec p0 = corrected_[d.wedge[0]], p1 = corrected_[d.wedge[1]], p2 = corrected_[d.wedge[2]];
-      if(!((p1 - p0).x() * (p2 - p0).y() - (p1 - p0).y() * (p2 - p0).x() > 0)) ++report_.flipped_triangles;
+      if(!(signed_twice_area({{corrected_[d.wedge[0]], corrected_[d.wedge[1]], corrected_[d.wedge[2]]}}) > 0))
+        ++report_.flipped_triangles;
     }
     report_.mean_conformal_distortion = total_area > 0 ? weighted / total_area : 0;
   }

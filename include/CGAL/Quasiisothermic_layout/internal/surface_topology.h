@@ -41,7 +41,8 @@ inline Surface_topology surface_topology(const Indexed_triangle_mesh& mesh)
   for(std::size_t e = 0; e < ne; ++e)
     if(mesh.is_border_edge(int(e)) && border.find(int(e)) == int(e)) ++t.boundary_loops;
   t.euler_characteristic = (long long)mesh.number_of_vertices() - (long long)ne + (long long)nf;
-  t.genus = (2 - (long long)t.boundary_loops - t.euler_characteristic) / 2;
+  // Summed over the components: chi = sum of (2 - 2 g - b).
+  t.genus = (2 * (long long)t.components - (long long)t.boundary_loops - t.euler_characteristic) / 2;
   return t;
 }
 
@@ -54,7 +55,8 @@ inline Surface_topology check_genus_zero_surface(const Indexed_triangle_mesh& me
   const Surface_topology t = surface_topology(mesh);
   if(t.components != 1)
     throw std::invalid_argument("the mesh has " + std::to_string(t.components) +
-                                " connected components; the layout takes one at a time");
+                                " connected components; the layout takes one at a time (Connected_component_layouts "
+                                "lays out each)");
   if(t.genus != 0)
     throw std::invalid_argument("the mesh has genus " + std::to_string(t.genus) + " (" + std::to_string(t.boundary_loops) +
                                 " boundary loop" + (t.boundary_loops == 1 ? "" : "s") +
