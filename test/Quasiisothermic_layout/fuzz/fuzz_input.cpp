@@ -54,26 +54,30 @@ void check_accepted(const qiso::Input_mesh& input)
     ++loops;
     for(auto g : CGAL::halfedges_around_face(h, m)) seen[g] = 1;
   }
-  const long long chi = (long long)m.number_of_vertices() - (long long)m.number_of_edges() + (long long)m.number_of_faces();
-  if(chi != 2 - (long long)loops) finding("genus 0 (Euler characteristic 2 - boundary loops)");
+  // The connected components (across edges): each of genus 0, so chi = 2 components - loops.
   std::vector<char> reached(m.number_of_faces(), 0);
-  std::vector<qiso::Mesh::Face_index> stack{*faces(m).first};
-  reached[stack.back()] = 1;
-  std::size_t count = 1;
-  while(!stack.empty())
+  long long components = 0;
+  for(auto start : faces(m))
   {
-    const auto f = stack.back();
-    stack.pop_back();
-    for(auto h : CGAL::halfedges_around_face(m.halfedge(f), m))
+    if(reached[start]) continue;
+    ++components;
+    reached[start] = 1;
+    std::vector<qiso::Mesh::Face_index> stack{start};
+    while(!stack.empty())
     {
-      const auto g = m.face(m.opposite(h));
-      if(g == qiso::Mesh::null_face() || reached[g]) continue;
-      reached[g] = 1;
-      ++count;
-      stack.push_back(g);
+      const auto f = stack.back();
+      stack.pop_back();
+      for(auto h : CGAL::halfedges_around_face(m.halfedge(f), m))
+      {
+        const auto g = m.face(m.opposite(h));
+        if(g == qiso::Mesh::null_face() || reached[g]) continue;
+        reached[g] = 1;
+        stack.push_back(g);
+      }
     }
   }
-  if(count != m.number_of_faces()) finding("one connected component");
+  const long long chi = (long long)m.number_of_vertices() - (long long)m.number_of_edges() + (long long)m.number_of_faces();
+  if(chi != 2 * components - (long long)loops) finding("every component of genus 0 (Euler characteristic 2 components - boundary loops)");
   for(auto v : vertices(m))
   {
     const auto& p = m.point(v);
