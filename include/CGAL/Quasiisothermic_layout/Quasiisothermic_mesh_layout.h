@@ -125,8 +125,9 @@ struct Quasiisothermic_layout_options
   Umbilic_placement_parameters umbilic_placement;
   /// When the seamless correction folds triangles or leaves the grid discontinuous, or the
   /// grid cells do not close into a manifold quad mesh (automatic cones closer to each other
-  /// than the grid resolves cannot all sit on half-integer points), the cones are detected again with the cancellation radius times
-  /// 8/3 and the smoothing length times 1.5, at most this many times.
+  /// than the grid resolves cannot all sit on half-integer points), the cones are detected
+  /// again with the cancellation radius times 8/3 and the smoothing length times 1.5, at
+  /// most this many times.
   std::size_t max_cone_detection_coarsenings = 2;
   /// The grid: its spacing or the number of cells (`Quasiisothermic_parameterization`).
   Parameterization_options grid;
