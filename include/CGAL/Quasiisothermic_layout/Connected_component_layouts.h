@@ -86,6 +86,7 @@ class Connected_component_layouts
 public:
   /// \name Types
   /// @{
+
   /// The layout of one component.
   using Layout = Quasiisothermic_mesh_layout<TriangleMesh, PolygonMesh, SolverTraits, ConformalSolver>;
   using vertex_descriptor = typename Graph_traits::vertex_descriptor; ///< a vertex of the input or of a component
@@ -228,6 +229,7 @@ public:
   /// Each valid once its stage ran; the faces of the components follow each other, from the
   /// first. With one component, these are the meshes of its layout themselves.
   /// @{
+
   /// The quad meshes of all components.
   const PolygonMesh& quad_mesh() const { return single() ? layouts_[0]->quad_mesh() : quads_; }
   /// The optimised meshes of all components.
