@@ -322,6 +322,7 @@ inline Json seamless_json(const QL::Seamless_layout_report& s, double log_scale_
   r["max_scale"] = s.max_scale;
   r["flipped_triangles_before"] = s.flipped_triangles_before;
   r["flipped_triangles"] = s.flipped_triangles;
+  r["flipped_triangles_meeting_grid_lines"] = s.flipped_triangles_meeting_grid_lines;
   r["unfolding_rounds"] = s.unfolding_rounds;
   r["untangled_vertices"] = s.untangled_vertices;
   r["log_scale_refit_rms"] = log_scale_refit_rms;
@@ -366,6 +367,7 @@ inline Json remesh_json(const Layout_report& report, const Output_vertex_index& 
   r["seam_edges"] = q.seam_edges;
   r["slit_segments"] = q.slit_segments;
   r["snapped_border_vertices"] = q.snapped_border_vertices;
+  r["folded_triangles_inside_cells"] = q.folded_triangles_inside_cells;
   r["merged_vertices"] = q.merged_vertices;
   r["border_panels"] = options.border == QL::Border_panels::straight ? "straight" : "exact";
   r["dropped_border_vertices"] = q.dropped_border_vertices;
@@ -390,6 +392,7 @@ inline Json remesh_json(const Layout_report& report, const Output_vertex_index& 
   spacing["mean_quad_edge_length"] = report.mean_quad_edge_length;
   spacing["in_mean_input_edge_lengths"] =
     input_mean_edge_length > 0 ? report.mean_quad_edge_length / input_mean_edge_length : 0.0;
+  r["max_input_distance_to_quads"] = report.max_input_distance_to_quads;
   r["seconds"] = q.seconds;
   return r;
 }

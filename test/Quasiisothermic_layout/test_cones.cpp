@@ -1034,6 +1034,47 @@ TEST(SeamlessLayout, TrianglesFoldedInTheInputComeOutUnfolded)
   }
 }
 
+TEST(SeamlessLayout, StarKernelCentroidSeesEveryTriangle)
+{
+  // The untangling puts a vertex at the centroid of the kernel of its star: from there every
+  // triangle of the star is positive. Random star-shaped polygons around the origin (so the
+  // kernel is not empty), a regular one (the kernel is the polygon, its centroid the centre)
+  // and a clockwise one (no kernel).
+  using Side = std::array<Eigen::Vector2d, 2>;
+  auto sides_of = [](const std::vector<Eigen::Vector2d>& polygon) {
+    std::vector<Side> sides;
+    for(std::size_t i = 0; i < polygon.size(); ++i) sides.push_back({{polygon[i], polygon[(i + 1) % polygon.size()]}});
+    return sides;
+  };
+  std::vector<Eigen::Vector2d> regular;
+  for(int i = 0; i < 6; ++i) regular.emplace_back(3 + std::cos(i * QL::internal::pi / 3), -2 + std::sin(i * QL::internal::pi / 3));
+  Eigen::Vector2d c;
+  ASSERT_TRUE(QL::internal::star_kernel_centroid(sides_of(regular), c));
+  EXPECT_LE((c - Eigen::Vector2d(3, -2)).norm(), 1e-12);
+  std::reverse(regular.begin(), regular.end());
+  EXPECT_FALSE(QL::internal::star_kernel_centroid(sides_of(regular), c));
+
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> radius(0.05, 1.0), jitter(-0.2, 0.2);
+  for(int trial = 0; trial < 200; ++trial)
+  {
+    const int n = 3 + trial % 10;
+    std::vector<Eigen::Vector2d> polygon;
+    for(int i = 0; i < n; ++i)
+    {
+      const double angle = (i + 0.5 + jitter(rng)) * 2 * QL::internal::pi / n, r = radius(rng);
+      polygon.emplace_back(r * std::cos(angle), r * std::sin(angle));
+    }
+    const std::vector<Side> sides = sides_of(polygon);
+    ASSERT_TRUE(QL::internal::star_kernel_centroid(sides, c)) << "trial " << trial;
+    for(const Side& s : sides)
+    {
+      const Eigen::Vector2d a = s[0] - c, b = s[1] - c;
+      EXPECT_GT(a.x() * b.y() - a.y() * b.x(), 0) << "trial " << trial;
+    }
+  }
+}
+
 TEST(SeamlessLayout, ConeOnTheFirstVertex)
 {
   // The paraboloid with its vertices renumbered so that the vertex nearest to an umbilic,

@@ -1043,6 +1043,79 @@ TEST(QuadExtraction, NonSeamlessLayoutsAreRefused)
   }
 }
 
+TEST(QuadExtraction, FoldsInsideOneGridCellAreHarmlessAndOthersRefused)
+{
+  // A fold that no grid line meets leaves the quad mesh as it is; one that a grid line meets
+  // is refused. The fold: an interior vertex mirrored across the opposite side of one of its
+  // triangles.
+  const std::vector<Vec2> border = square_border(-1, 1, 8);
+  Mesh m = planar_mesh(border, random_points_in_convex(border, 400, 9, 0.02), {});
+  const double k = 2.3;
+  auto layout = [&](face_descriptor, vertex_descriptor v) { return Vec2(k * xy(m, v)); };
+  Mesh reference;
+  {
+    const Uv_map uv = set_uv(m, layout);
+    QL::extract_quad_mesh(m, uv, reference);
+    drop(m, uv);
+  }
+  auto inside_one_cell = [](const std::vector<Vec2>& points) {
+    for(int a = 0; a < 2; ++a)
+      for(const Vec2& p : points)
+        if(std::floor(p[a]) != std::floor(points[0][a]) || p[a] == std::floor(p[a])) return false;
+    return true;
+  };
+  // The first interior vertex, mirrored, whose star (with its mirror image) lies inside one
+  // cell (want_inside) or meets a grid line.
+  auto mirrored_vertex = [&](bool want_inside, vertex_descriptor& moved, Vec2& image) {
+    for(vertex_descriptor v : vertices(m))
+    {
+      if(is_border(v, m)) continue;
+      const halfedge_descriptor h = m.halfedge(v);
+      const Vec2 p = k * xy(m, v), a = k * xy(m, m.target(m.next(h))), b = k * xy(m, m.source(h));
+      const Vec2 d = (b - a).normalized();
+      const Vec2 mirror = 2 * (a + d * d.dot(p - a)) - p;
+      std::vector<Vec2> star{p, mirror};
+      for(vertex_descriptor w : vertices_around_target(h, m)) star.push_back(k * xy(m, w));
+      if(inside_one_cell(star) == want_inside)
+      {
+        moved = v;
+        image = mirror;
+        return true;
+      }
+    }
+    return false;
+  };
+  for(bool inside : {true, false})
+  {
+    SCOPED_TRACE(inside ? "a fold inside one cell" : "a fold across a grid line");
+    vertex_descriptor moved;
+    Vec2 image;
+    ASSERT_TRUE(mirrored_vertex(inside, moved, image));
+    const Uv_map uv = set_uv(m, [&](face_descriptor f, vertex_descriptor v) { return v == moved ? image : layout(f, v); });
+    Mesh q;
+    if(inside)
+    {
+      const auto r = QL::extract_quad_mesh(m, uv, q);
+      EXPECT_GE(r.folded_triangles_inside_cells, 1u);
+      EXPECT_TRUE(same_quad_mesh(q, reference, 1e-12));
+    }
+    else
+    {
+      try
+      {
+        QL::extract_quad_mesh(m, uv, q);
+        ADD_FAILURE() << "a fold across a grid line was accepted";
+      }
+      catch(const QL::Quad_extraction_error& e)
+      {
+        EXPECT_NE(std::string(e.what()).find("is folded"), std::string::npos) << e.what();
+      }
+      EXPECT_EQ(q.number_of_vertices(), 0u);
+    }
+    drop(m, uv);
+  }
+}
+
 // ---------------------------------------------------------------------------------------
 // Cones: w = lambda z^p + w0 on a planar disk, p = 1/2 (angle pi) or 3/2 (angle 3 pi).
 // ---------------------------------------------------------------------------------------

@@ -210,6 +210,9 @@ TEST(Topology, WholePipelineOnSurfacesWithHolesAndClosed)
     EXPECT_TRUE(CGAL::is_valid_polygon_mesh(quads)) << c.name;
     EXPECT_GE(double(r.s_isothermic.quads), 0.85 * double(r.s_isothermic.faces)) << c.name;
     EXPECT_LE(off_surface, 1e-6) << c.name;
+    // And the other way: the quad mesh covers the surface, every input vertex within a panel.
+    EXPECT_GT(r.max_input_distance_to_quads, 0) << c.name;
+    EXPECT_LT(r.max_input_distance_to_quads, 1) << c.name;
     EXPECT_LE(r.s_isothermic.max_displacement, c.movement) << c.name;
     if(c.isothermic || c.name == "closed-ellipsoid") EXPECT_LE(residual, 1e-6) << c.name;
     if(c.isothermic) EXPECT_TRUE(r.cones.empty()) << c.name;

@@ -27,6 +27,9 @@
 #include <CGAL/Quasiisothermic_layout/seamless_layout.h>
 #include <CGAL/Quasiisothermic_layout/split_boundary_slivers.h>
 
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Default.h>
 #include <CGAL/Kernel_traits.h>
 #include <CGAL/boost/graph/copy_face_graph.h>
@@ -41,6 +44,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -206,6 +210,11 @@ struct Quasiisothermic_layout_report
   /// Mean length of the edges of whole (untrimmed) cells of the quad mesh, input units.
   double mean_quad_edge_length = 0;
   long quad_mesh_euler_characteristic = 0; ///< V - E + F of the quad mesh
+  /// The largest distance of an input vertex to the quad mesh, in `mean_quad_edge_length`s.
+  /// Below 1 when the quad mesh covers the surface (about 1 at a sharp corner, which the
+  /// panels cut); above 2 the pipeline warns: the layout shrank a thin part (a limb, a horn)
+  /// below one grid cell, and no panel follows it.
+  double max_input_distance_to_quads = 0;
 
   // optimize
   S_isothermic_report s_isothermic; ///< the optimisation
@@ -499,8 +508,9 @@ private:
   }
 
   // The layout with the cones detected at `first` coarsening, then coarser while the seamless
-  // correction folds triangles or leaves the grid discontinuous (cones that no seamless
-  // layout can put on the grid together), then its refitted scale and its modulus.
+  // correction folds triangles that grid lines meet or leaves the grid discontinuous (cones
+  // that no seamless layout can put on the grid together), then its refitted scale and its
+  // modulus.
   void lay_out_from_coarsening(const Options& options, std::size_t first)
   {
     const std::size_t max_coarsenings = this->max_coarsenings(options);
@@ -517,7 +527,7 @@ private:
         if(coarsening_ == max_coarsenings) throw;
         torn = true;
       }
-      const bool folded = torn || (report_.seamless && report_.seamless->flipped_triangles > 0);
+      const bool folded = torn || (report_.seamless && report_.seamless->flipped_triangles_meeting_grid_lines > 0);
       if(!folded || coarsening_ == max_coarsenings) break;
       coarsen(detection_);
     }
@@ -563,6 +573,7 @@ private:
     }
     check_cones_match_layout();
     measure_quad_mesh();
+    measure_input_distance_to_quads();
   }
 
   void run_optimize_stage(const Options& options)
@@ -827,6 +838,43 @@ private:
     report_.mean_quad_edge_length = count > 0 ? length / double(count) : 0.0;
     report_.quad_mesh_euler_characteristic =
       long(num_vertices(quads_)) - long(num_edges(quads_)) + long(num_faces(quads_));
+  }
+
+  // The distances of the input vertices to the quad mesh (its faces fanned into triangles),
+  // and the warning when a part of the surface is more than two panels away from it.
+  void measure_input_distance_to_quads()
+  {
+    using Triangle_3 = typename Geom_traits::Triangle_3;
+    using Primitive = CGAL::AABB_triangle_primitive<Geom_traits, typename std::vector<Triangle_3>::const_iterator>;
+    const auto qpm = get_const_property_map(vertex_point, quads_);
+    auto point = [&](auto v) {
+      const auto& p = get(qpm, v);
+      return Point_3(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
+    };
+    std::vector<Triangle_3> triangles;
+    for(auto f : faces(quads_))
+    {
+      const auto h0 = halfedge(f, quads_);
+      for(auto h = next(h0, quads_); next(h, quads_) != h0; h = next(h, quads_))
+        triangles.emplace_back(point(target(h0, quads_)), point(target(h, quads_)), point(target(next(h, quads_), quads_)));
+    }
+    report_.max_input_distance_to_quads = 0;
+    if(triangles.empty() || !(report_.mean_quad_edge_length > 0)) return;
+    CGAL::AABB_tree<CGAL::AABB_traits<Geom_traits, Primitive>> tree(triangles.begin(), triangles.end());
+    tree.accelerate_distance_queries();
+    double max_squared = 0;
+    for(vertex_descriptor v : vertices(tm_))
+      max_squared = std::max(max_squared, CGAL::to_double(tree.squared_distance(get(vpm_, v))));
+    report_.max_input_distance_to_quads = std::sqrt(max_squared) / report_.mean_quad_edge_length;
+    if(report_.max_input_distance_to_quads > 2)
+    {
+      char text[256];
+      std::snprintf(text, sizeof text,
+                    "parts of the surface are up to %.1f panel sizes away from the quad mesh: the layout shrinks "
+                    "them below one grid cell (thin parts, limbs), and no panel follows them",
+                    report_.max_input_distance_to_quads);
+      report_.warnings.push_back(text);
+    }
   }
 
   TriangleMesh& tm_;

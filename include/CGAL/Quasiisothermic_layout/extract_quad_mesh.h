@@ -35,8 +35,8 @@ namespace Quasiisothermic_layout {
 ///
 /// Thrown by `extract_quad_mesh()` when the layout is not one it can remesh: not seamless
 /// (an edge whose two charts differ by more than a grid symmetry, a non-integer translation,
-/// a cone off the half-integer points), folded or degenerate triangles in the layout, or a
-/// grid cell that the surface does not meet in a disk. The message names the element.
+/// a cone off the half-integer points), a folded or degenerate triangle of the layout that a grid
+/// line meets, or a grid cell that the surface does not meet in a disk. The message names the element.
 class Quad_extraction_error : public std::runtime_error
 {
 public:
@@ -158,6 +158,7 @@ struct Quad_mesh_extraction_report
   std::size_t seam_edges = 0;              ///< input edges whose two sides lie in different charts
   std::size_t slit_segments = 0;           ///< grid segments with the same face on both sides (at +pi cones)
   std::size_t snapped_border_vertices = 0; ///< border vertices moved by `border_snap_tolerance`
+  std::size_t folded_triangles_inside_cells = 0; ///< folded or degenerate layout triangles that no grid line meets
   std::size_t merged_vertices = 0;         ///< vertices merged by `merge_tolerance`
   std::size_t collapsed_faces = 0;         ///< faces of zero size that the merge removed
   std::size_t dropped_border_vertices = 0; ///< input border vertices dropped for straight panel edges
@@ -255,6 +256,7 @@ private:
     cells_ = extract_cell_faces(mesh_, layout_, overlay_);
     report_.seam_edges = layout_.seam_edges;
     report_.snapped_border_vertices = layout_.snapped_border_vertices;
+    report_.folded_triangles_inside_cells = layout_.folded_triangles_inside_cells;
     report_.slit_segments = cells_.slit_segments;
     report_.max_uv_rounding = layout_.max_uv_change;
   }
@@ -692,7 +694,7 @@ private:
 ///         and `edge_index_map` of `tm`
 /// \tparam NamedParametersOut optional `vertex_point_map` of `quads`
 ///
-/// \throws Quad_extraction_error when the layout is not seamless, folds, or a grid cell meets
+/// \throws Quad_extraction_error when the layout is not seamless, folds where a grid line runs, or a grid cell meets
 ///         the surface in a region that is not a disk; `std::invalid_argument` for a negative
 ///         tolerance in `options`; nothing is added to `quads` then.
 template <class TriangleMesh, class HalfedgeUvMap, class VertexLogScaleMap, class PolygonMesh,

@@ -47,8 +47,8 @@ struct Seamless_layout_parameters
   /// At most this many re-solves with larger weights on the triangles the correction folds.
   std::size_t max_unfolding_rounds = 8;
   /// At most this many sweeps of the local untangling of the folds left after them: a vertex
-  /// of a folded triangle off the cut, the boundary and the cones moves towards the centroid
-  /// of its neighbours when that folds fewer of its triangles.
+  /// of a folded triangle off the boundary and the cones moves into the kernel of its star,
+  /// or towards the centroid of its neighbours when that folds fewer of its triangles.
   std::size_t max_untangling_sweeps = 50;
 };
 
@@ -84,6 +84,9 @@ struct Seamless_layout_report
   double max_scale = 1; ///< the largest scale change of a triangle
   std::size_t flipped_triangles_before = 0; ///< triangles of non-positive area before the correction
   std::size_t flipped_triangles = 0;        ///< the same after
+  /// Of those, the ones a grid line meets. The others lie inside one grid cell each, where the
+  /// quad mesh does not depend on their shape; the quad extraction needs this one to be 0.
+  std::size_t flipped_triangles_meeting_grid_lines = 0;
   /// Re-solves with larger weights on folded triangles (see `Seamless_layout_parameters`).
   std::size_t unfolding_rounds = 0;
   std::size_t untangled_vertices = 0; ///< moves of the local untangling of the folds left
@@ -146,9 +149,10 @@ namespace Quasiisothermic_layout {
 /// to its mirror image across its longest side. Where the correction folds triangles, their
 /// weights grow tenfold and it is solved again (`Seamless_layout_parameters::max_unfolding_rounds`,
 /// the weights bounded so that the system keeps the accuracy the rounding needs); the folds
-/// left are untangled locally, vertices moving towards the centroid of their neighbours
+/// left are untangled locally, vertices moving into the kernel of their star
 /// (`Seamless_layout_parameters::max_untangling_sweeps`). `Seamless_layout_report::flipped_triangles`
-/// counts what stays folded.
+/// counts what stays folded, and `Seamless_layout_report::flipped_triangles_meeting_grid_lines`
+/// what of it the quad extraction cannot take.
 ///
 /// In the pipeline (`Quasiisothermic_mesh_layout`): when the parameterization has cuts, with the
 /// cones it was made with and the pipeline's solver traits; then `refit_log_scale()`.

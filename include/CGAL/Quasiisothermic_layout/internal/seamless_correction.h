@@ -13,6 +13,7 @@
 
 #include <CGAL/Quasiisothermic_layout/Cone.h>
 #include <CGAL/Quasiisothermic_layout/internal/constants.h>
+#include <CGAL/Quasiisothermic_layout/internal/grid_cells.h>
 #include <CGAL/Quasiisothermic_layout/internal/seamless_system.h>
 
 #include <CGAL/assertions.h>
@@ -119,6 +120,52 @@ inline Eigen::Vector2d rotate_quarter_turns(int k, const Eigen::Vector2d& p)
   case 3: return {p.y(), -p.x()};
   default: return p;
   }
+}
+
+/// The centroid of the kernel of a star: of the points x strictly on the left of every
+/// directed segment (a, b) of `opposite_sides`, for which every triangle (x, a, b) is
+/// positively oriented. False when the kernel is empty or has no area.
+inline bool star_kernel_centroid(const std::vector<std::array<Eigen::Vector2d, 2>>& opposite_sides,
+                                 Eigen::Vector2d& centroid)
+{
+  Eigen::AlignedBox2d box;
+  for(const auto& side : opposite_sides)
+  {
+    box.extend(side[0]);
+    box.extend(side[1]);
+  }
+  if(box.isEmpty()) return false;
+  const Eigen::Vector2d margin = Eigen::Vector2d::Constant(box.sizes().maxCoeff() + 1);
+  const Eigen::Vector2d lo = box.min() - margin, hi = box.max() + margin;
+  std::vector<Eigen::Vector2d> polygon{{lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}}}, clipped;
+  for(const auto& [a, b] : opposite_sides) // Sutherland-Hodgman: the box clipped by each half-plane
+  {
+    const Eigen::Vector2d d = b - a;
+    auto left = [&](const Eigen::Vector2d& p) { return d.x() * (p.y() - a.y()) - d.y() * (p.x() - a.x()); };
+    clipped.clear();
+    for(std::size_t i = 0; i < polygon.size(); ++i)
+    {
+      const Eigen::Vector2d& p = polygon[i];
+      const Eigen::Vector2d& q = polygon[(i + 1) % polygon.size()];
+      const double lp = left(p), lq = left(q);
+      if(lp > 0) clipped.push_back(p);
+      if((lp > 0) != (lq > 0)) clipped.push_back(p + (lp / (lp - lq)) * (q - p));
+    }
+    polygon.swap(clipped);
+    if(polygon.size() < 3) return false;
+  }
+  double twice_area = 0;
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  for(std::size_t i = 1; i + 1 < polygon.size(); ++i) // a fan from the first corner
+  {
+    const Eigen::Vector2d p = polygon[i] - polygon[0], q = polygon[i + 1] - polygon[0];
+    const double cross = p.x() * q.y() - p.y() * q.x();
+    twice_area += cross;
+    sum += cross * (p + q) / 3;
+  }
+  if(!(twice_area > 0)) return false;
+  centroid = polygon[0] + sum / twice_area;
+  return true;
 }
 
 /// The matrix of the rotation by k pi/2.
@@ -1146,11 +1193,11 @@ private:
     constexpr double max_face_weight = 1e4;
     std::vector<char> at_fold(corrected_.size(), 0);
     bool folded = false;
-    for(const Face_data& d : faces_)
+    for(std::size_t f = 0; f < faces_.size(); ++f)
     {
-      if(signed_twice_area({{corrected_[d.wedge[0]], corrected_[d.wedge[1]], corrected_[d.wedge[2]]}}) > 0) continue;
+      if(!is_folded(f)) continue;
       folded = true;
-      for(int w : d.wedge) at_fold[std::size_t(w)] = 1;
+      for(int w : faces_[f].wedge) at_fold[std::size_t(w)] = 1;
     }
     if(!folded) return false;
     bool raised = false;
@@ -1187,59 +1234,70 @@ private:
     untangle_folds();
   }
 
-  // The folds that the unfolding rounds leave (a few triangles next to a cone, typically) are
-  // untangled locally: a vertex of a folded triangle, off the boundary and the cones, moves
-  // towards the centroid of its neighbours, or part of the way, when that leaves fewer of its
-  // triangles folded, up to `max_untangling_sweeps` sweeps. The wedges of a vertex on the cut
-  // move together, each by the move of the first turned by the transitions between them:
-  // the layout stays seamless and the targets stay where they are.
+  // The stars of the wedges, and the wedges of each vertex that may move, for the untangling.
+  struct Untangling_stars
+  {
+    std::vector<std::vector<int>> of_wedge; // the faces around each
+    std::vector<std::vector<std::pair<int, int>>> wedges_of_vertex; // from `wedge_turns()`
+  };
+
+  bool is_folded(std::size_t f) const
+  {
+    const auto& w = faces_[f].wedge;
+    return !(signed_twice_area({{corrected_[std::size_t(w[0])], corrected_[std::size_t(w[1])], corrected_[std::size_t(w[2])]}}) > 0);
+  }
+
+  // The folds that the unfolding rounds leave (next to the cones, typically, or where the
+  // conformal scale is small) are untangled locally, vertex by vertex. Vertices off the
+  // boundary and the cones move; the wedges of a vertex on the cut move together, each by the
+  // move of the first turned by the transitions between them, so the layout stays seamless
+  // and the targets stay where they are.
   void untangle_folds()
   {
-    std::vector<std::vector<int>> star(corrected_.size());
+    std::size_t first_fold = 0;
+    while(first_fold < faces_.size() && !is_folded(first_fold)) ++first_fold;
+    if(first_fold == faces_.size()) return;
+    Untangling_stars stars;
+    stars.of_wedge.resize(corrected_.size());
     for(std::size_t f = 0; f < faces_.size(); ++f)
-      for(int w : faces_[f].wedge) star[std::size_t(w)].push_back(int(f));
-    const std::vector<std::vector<std::pair<int, int>>> wedges_of_vertex = wedge_turns();
-    auto folded = [&](int f) {
-      const auto& w = faces_[std::size_t(f)].wedge;
-      return !(signed_twice_area({{corrected_[w[0]], corrected_[w[1]], corrected_[w[2]]}}) > 0);
-    };
+      for(int w : faces_[f].wedge) stars.of_wedge[std::size_t(w)].push_back(int(f));
+    stars.wedges_of_vertex = wedge_turns();
+    move_into_kernels(stars, first_fold);
+  }
+
+  // Up to `max_untangling_sweeps` sweeps: a vertex of a folded triangle moves to the centroid
+  // of the kernel of its star, from where none of its triangles folds; when that kernel is
+  // empty, towards the centroid of its neighbours, or part of the way, if that leaves fewer of
+  // its triangles folded.
+  void move_into_kernels(const Untangling_stars& stars, std::size_t first_fold)
+  {
     auto folds_at = [&](const std::vector<std::pair<int, int>>& wedges) {
       std::size_t n = 0;
-      for(const auto& [w, turns] : wedges) n += std::size_t(std::count_if(star[std::size_t(w)].begin(), star[std::size_t(w)].end(), folded));
+      for(const auto& wt : wedges)
+        for(int f : stars.of_wedge[std::size_t(wt.first)]) n += is_folded(std::size_t(f)) ? 1 : 0;
       return n;
     };
     std::vector<Vec> before;
+    std::vector<std::array<Vec, 2>> opposite_sides;
     for(std::size_t sweep = 0; sweep < parameters_.max_untangling_sweeps; ++sweep)
     {
       bool moved = false, any_fold = false;
-      for(std::size_t f = 0; f < faces_.size(); ++f)
+      for(std::size_t f = first_fold; f < faces_.size(); ++f)
       {
-        if(!folded(int(f))) continue;
+        if(!is_folded(f)) continue;
         any_fold = true;
         for(int corner : faces_[f].wedge)
         {
-          const std::vector<std::pair<int, int>>& wedges = wedges_of_vertex[std::size_t(cut_.wedge_vertex[std::size_t(corner)])];
+          const auto& wedges = stars.wedges_of_vertex[std::size_t(cut_.wedge_vertex[std::size_t(corner)])];
           if(wedges.empty()) continue; // on the boundary or a cone
-          // The move to the centroid of the neighbours, in the chart of the first wedge.
-          Vec move = Vec::Zero();
-          std::size_t count = 0;
-          for(const auto& [w, turns] : wedges)
-            for(int g : star[std::size_t(w)])
-              for(int u : faces_[std::size_t(g)].wedge)
-                if(u != w)
-                {
-                  move += rotate_quarter_turns(-turns, corrected_[std::size_t(u)] - corrected_[std::size_t(w)]);
-                  ++count;
-                }
-          move /= double(count);
+          const Vec move = untangling_move(wedges, stars.of_wedge, opposite_sides);
           before.clear();
           for(const auto& wt : wedges) before.push_back(corrected_[std::size_t(wt.first)]);
           const std::size_t folds_before = folds_at(wedges);
           bool better = false;
           for(double step = 1; step > 0.1 && !better; step /= 2)
           {
-            for(std::size_t i = 0; i < wedges.size(); ++i)
-              corrected_[std::size_t(wedges[i].first)] = before[i] + rotate_quarter_turns(wedges[i].second, step * move);
+            move_vertex(wedges, before, step * move);
             better = folds_at(wedges) < folds_before;
           }
           if(better)
@@ -1248,11 +1306,45 @@ private:
             ++report_.untangled_vertices;
           }
           else
-            for(std::size_t i = 0; i < wedges.size(); ++i) corrected_[std::size_t(wedges[i].first)] = before[i];
+            move_vertex(wedges, before, Vec::Zero());
         }
       }
       if(!any_fold || !moved) break;
+      first_fold = 0;
     }
+  }
+
+  // The wedges of a vertex to `from` (their positions) plus `move` given in the chart of the
+  // first, turned into the chart of each.
+  void move_vertex(const std::vector<std::pair<int, int>>& wedges, const std::vector<Vec>& from, const Vec& move)
+  {
+    for(std::size_t i = 0; i < wedges.size(); ++i)
+      corrected_[std::size_t(wedges[i].first)] = from[i] + rotate_quarter_turns(wedges[i].second, move);
+  }
+
+  // The move of a vertex with `wedges` (from `wedge_turns()`), in the chart of its first
+  // wedge: to the centroid of the kernel of its star, or when the kernel is empty to the
+  // centroid of its neighbours.
+  Vec untangling_move(const std::vector<std::pair<int, int>>& wedges, const std::vector<std::vector<int>>& star,
+                      std::vector<std::array<Vec, 2>>& opposite_sides) const
+  {
+    opposite_sides.clear();
+    Vec neighbour_sum = Vec::Zero();
+    for(const auto& [w, turns] : wedges)
+      for(int g : star[std::size_t(w)])
+      {
+        const auto& corners = faces_[std::size_t(g)].wedge;
+        const int k = int(std::find(corners.begin(), corners.end(), w) - corners.begin());
+        std::array<Vec, 2> side;
+        for(int i = 0; i < 2; ++i)
+          side[std::size_t(i)] = rotate_quarter_turns(-turns, corrected_[std::size_t(corners[std::size_t((k + 1 + i) % 3)])] -
+                                                                  corrected_[std::size_t(w)]);
+        neighbour_sum += side[0] + side[1];
+        opposite_sides.push_back(side);
+      }
+    Vec move;
+    if(star_kernel_centroid(opposite_sides, move)) return move;
+    return neighbour_sum / double(2 * opposite_sides.size());
   }
 
   // Per vertex off the boundary and the cones, its wedges with the quarter turns of the
@@ -1331,8 +1423,10 @@ private:
       report_.max_rotation = std::max(report_.max_rotation, std::abs(std::atan2(0.5 * (c - b), 0.5 * (a + e))));
       report_.min_scale = std::min(report_.min_scale, similar);
       report_.max_scale = std::max(report_.max_scale, similar);
-      if(!(signed_twice_area({{corrected_[d.wedge[0]], corrected_[d.wedge[1]], corrected_[d.wedge[2]]}}) > 0))
-        ++report_.flipped_triangles;
+      const std::array<Vec, 3> corners{{corrected_[d.wedge[0]], corrected_[d.wedge[1]], corrected_[d.wedge[2]]}};
+      if(signed_twice_area(corners) > 0) continue;
+      ++report_.flipped_triangles;
+      if(!inside_one_grid_cell(corners)) ++report_.flipped_triangles_meeting_grid_lines;
     }
     report_.mean_conformal_distortion = total_area > 0 ? weighted / total_area : 0;
   }

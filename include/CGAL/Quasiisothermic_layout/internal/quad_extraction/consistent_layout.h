@@ -21,6 +21,7 @@
 
 #include <CGAL/Quasiisothermic_layout/internal/Indexed_triangle_mesh.h>
 #include <CGAL/Quasiisothermic_layout/internal/constants.h>
+#include <CGAL/Quasiisothermic_layout/internal/grid_cells.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
@@ -178,6 +179,7 @@ struct Consistent_layout
   std::vector<Cone_vertex> cones;
   std::size_t seam_edges = 0;                // edges with a transition other than the identity
   std::size_t snapped_border_vertices = 0;   // border vertices moved onto a grid line they nearly touched
+  std::size_t folded_triangles_inside_cells = 0; // folded or degenerate triangles that no grid line meets
   double max_uv_change = 0;                  // largest move of a corner by the rounding
 };
 
@@ -444,13 +446,17 @@ private:
     ++out_.snapped_border_vertices;
   }
 
-  /// Every triangle must keep its orientation in the layout.
-  void check_orientation() const
+  /// Every triangle that a grid line meets must keep its orientation in the layout. One inside
+  /// a grid cell may fold: the cells are found from the grid lines and the pieces they cut.
+  void check_orientation()
   {
     for(std::size_t f = 0; f < mesh_.number_of_faces(); ++f)
     {
       const auto& c = out_.corner_uv[f];
-      if(orientation(c[0], c[1], c[2]) <= 0)
+      if(orientation(c[0], c[1], c[2]) > 0) continue;
+      if(inside_one_grid_cell(c))
+        ++out_.folded_triangles_inside_cells;
+      else
         throw Quad_extraction_error("face " + std::to_string(f) +
                                     " is folded or degenerate in the layout (uv " + format_uv(c[0]) + ", " +
                                     format_uv(c[1]) + ", " + format_uv(c[2]) +
