@@ -138,9 +138,9 @@ inline bool star_kernel_centroid(const std::vector<std::array<Eigen::Vector2d, 2
   const Eigen::Vector2d margin = Eigen::Vector2d::Constant(box.sizes().maxCoeff() + 1);
   const Eigen::Vector2d lo = box.min() - margin, hi = box.max() + margin;
   std::vector<Eigen::Vector2d> polygon{{lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}}}, clipped;
-  for(const auto& [a, b] : opposite_sides) // Sutherland-Hodgman: the box clipped by each half-plane
+  for(const auto& side : opposite_sides) // Sutherland-Hodgman: the box clipped by each half-plane
   {
-    const Eigen::Vector2d d = b - a;
+    const Eigen::Vector2d a = side[0], d = side[1] - side[0];
     auto left = [&](const Eigen::Vector2d& p) { return d.x() * (p.y() - a.y()) - d.y() * (p.x() - a.x()); };
     clipped.clear();
     for(std::size_t i = 0; i < polygon.size(); ++i)
