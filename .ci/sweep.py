@@ -9,10 +9,10 @@
 #   merging exact duplicate vertices) must run through every stage with valid outputs,
 #   unless qiso refuses it for a reason that is not about topology and is listed in
 #   ACCEPTED_REFUSALS (e.g. zero-area triangles it cannot repair);
-# - another manifold of genus 0 (with holes, or closed, or several components each of genus
-#   0, which qiso lays out one by one) that qiso accepts must give valid outputs as a disk
-#   does; one it refuses must be refused cleanly (the method takes these surfaces, and the
-#   sweep counts how many go through);
+# - another manifold (with holes, or closed, or with handles, or several components, which
+#   qiso lays out one by one) that qiso accepts must give valid outputs as a disk does; one
+#   it refuses must be refused cleanly (the method takes these surfaces, and the sweep
+#   counts how many of genus 0 and how many with handles go through);
 # - any other mesh must be refused cleanly: exit code 1, one line on stderr, no output.
 # A crash, a hang (per-mesh time limit), invalid output, inner-quad S-isothermic residuals
 # above 1e-4 after optimisation, a successful run that prints anything but the warnings of
@@ -172,7 +172,8 @@ def read_ply(data):
 
 
 def topology(path):
-    """('disk', 'genus 0, B boundary loops' or why the mesh is neither, file vertices, file faces)."""
+    """('disk', 'genus G, B boundary loops', 'genus 0, N components', 'genus >= 0, N components'
+    or why the mesh is none of these, file vertices, file faces)."""
     verdict, points, faces = topology_of_file(path)
     # An STL file's vertices, for qiso, are its distinct corner points.
     return verdict, len(set(points)) if path.lower().endswith(".stl") else len(points), len(faces)
@@ -273,7 +274,7 @@ def topology_of_file(path):
     loops = len({broot(a) for e in boundary for a in e})
     chi = len(used) - len(edge_faces) + len(soup)
     if components != 1:
-        # qiso lays out each component on its own: every one must be of genus 0.
+        # qiso lays out each component on its own.
         chis, component_loops = defaultdict(int), defaultdict(set)
         component_of_vertex = {}
         for i, f in enumerate(soup):
@@ -286,13 +287,17 @@ def topology_of_file(path):
             chis[root(fs[0])] -= 1
             if len(fs) == 1:
                 component_loops[root(fs[0])].add(broot(a))
-        if all(chis[c] == 2 - len(component_loops[c]) for c in chis):
+        twice_genus = [2 - len(component_loops[c]) - chis[c] for c in chis]
+        if all(g == 0 for g in twice_genus):
             return "genus 0, %d components%s" % (components, repaired), points, faces
-        return "%d components, not all of genus 0%s" % (components, repaired), points, faces
+        if all(g >= 0 and g % 2 == 0 for g in twice_genus):
+            return "genus >= 0, %d components%s" % (components, repaired), points, faces
+        return "%d components, not all surfaces%s" % (components, repaired), points, faces
     if loops == 1 and chi == 1:
         return "disk" + repaired, points, faces
-    if chi == 2 - loops:
-        return "genus 0, %d boundary loops%s" % (loops, repaired), points, faces
+    twice_genus = 2 - loops - chi
+    if twice_genus >= 0 and twice_genus % 2 == 0:
+        return "genus %d, %d boundary loops%s" % (twice_genus // 2, loops, repaired), points, faces
     return "%d boundary loops, Euler characteristic %d%s" % (loops, chi, repaired), points, faces
 
 
@@ -397,8 +402,8 @@ def main():
     parser.add_argument("--cgal-data", default="/usr/share/doc/libcgal-dev/data.tar.gz")
     parser.add_argument("--timeout", type=float, default=600, help="seconds per mesh")
     parser.add_argument("--budget", type=float, default=2400, help="seconds for the whole sweep")
-    parser.add_argument("--genus-zero-budget", type=float, default=1200,
-                        help="seconds, of the whole budget, after which no more surfaces of genus 0 other than disks start")
+    parser.add_argument("--surface-budget", type=float, default=1500,
+                        help="seconds, of the whole budget, after which no more surfaces other than disks start")
     parser.add_argument("--only", default="", help="comma-separated file names to run")
     args = parser.parse_args()
     args.qiso = os.path.abspath(args.qiso)
@@ -426,10 +431,11 @@ def main():
 
     classified = [(source, path) + topology(path) for source, path in meshes]
     # Disks first, so that the time budget goes to them, then the other surfaces of genus 0,
-    # the smaller first.
-    classified.sort(key=lambda m: (not m[2].startswith("disk"), not m[2].startswith("genus 0"), m[0] != "shared",
-                                   m[4] if m[2].startswith("genus 0") else 0, m[1]))
-    genus_zero_through = genus_zero = 0
+    # then those with handles, the smaller first.
+    classified.sort(key=lambda m: (not m[2].startswith("disk"), not m[2].startswith("genus 0"),
+                                   not m[2].startswith("genus"), m[0] != "shared",
+                                   m[4] if m[2].startswith("genus") else 0, m[1]))
+    genus_zero_through = genus_zero = handles_through = handles = 0
     start = time.time()
     passed = failed = 0
     rows = []
@@ -438,10 +444,11 @@ def main():
         name = os.path.basename(path)
         out = os.path.join(work, "out")
         shutil.rmtree(out, ignore_errors=True)
-        if topo.startswith("genus 0") and time.time() - start > args.genus_zero_budget:
-            genus_zero += 1
+        if topo.startswith("genus") and time.time() - start > args.surface_budget:
+            genus_zero += topo.startswith("genus 0")
+            handles += not topo.startswith("genus 0")
             print("%-34s %-6s %6s %7s %-40s %7s  %s" % (name[:34], source, file_vertices, file_faces, topo[:40], "",
-                                                       "not run: the time for surfaces of genus 0 is spent"))
+                                                       "not run: the time for surfaces other than disks is spent"))
             continue
         if time.time() - start > args.budget:
             print("%-34s %-6s %s" % (name, source, "FAILED: sweep time budget exhausted"))
@@ -477,8 +484,8 @@ def main():
             verdict = "FAILED: " + err
         elif rc < 0 or rc > 2:
             verdict = "FAILED: exit %d (crash) %s" % (rc, err.strip()[-200:])
-        elif rc == 0 and not topo.startswith("disk") and not topo.startswith("genus 0"):
-            verdict = "FAILED: accepted a mesh that is not of genus 0 (%s)" % topo
+        elif rc == 0 and not topo.startswith("disk") and not topo.startswith("genus"):
+            verdict = "FAILED: accepted a mesh that is not a surface (%s)" % topo
         elif rc == 0 and problems:
             verdict = "FAILED: " + "; ".join(problems)
         elif rc == 0:
@@ -491,7 +498,7 @@ def main():
             verdict = "refused: " + err.strip()[13:].replace("'" + path + "'", "").lstrip(": ")[:100]
         residuals_only = rc == 0 and problems and not leftovers and all(" residual " in q and "without" not in q
                                                                           for q in problems)
-        if topo.startswith("genus 0") and verdict.startswith("FAILED") and residuals_only:
+        if topo.startswith("genus") and verdict.startswith("FAILED") and residuals_only:
             # Open work: the optimisation of these surfaces does not always converge; qiso warns.
             verdict = "not S-isothermic (qiso warns): " + verdict[8:120]
         if name in KNOWN_FAILURES:
@@ -501,9 +508,13 @@ def main():
             elif not verdict.startswith("FAILED"):
                 verdict += " (listed as a known failure: take it off the list)"
         ok = not verdict.startswith("FAILED")
+        through = verdict.startswith("ok") and "optimize" in verdict
         if topo.startswith("genus 0"):
             genus_zero += 1
-            genus_zero_through += verdict.startswith("ok") and "optimize" in verdict
+            genus_zero_through += through
+        elif topo.startswith("genus"):
+            handles += 1
+            handles_through += through
         passed += ok
         failed += not ok
         print("%-34s %-6s %6s %7s %-40s %7.1f  %s" % (name[:34], source, file_vertices, file_faces,
@@ -512,6 +523,8 @@ def main():
     print("sweep took %.0f s" % (time.time() - start))
     print("sweep: %d of %d surfaces of genus 0 other than disks went through every stage" % (genus_zero_through,
                                                                                             genus_zero))
+    print("sweep: %d of %d surfaces with handles (or components of any genus) went through every stage" %
+          (handles_through, handles))
     print("sweep: %d passed, %d failed" % (passed, failed))
     sys.exit(1 if failed else 0)
 

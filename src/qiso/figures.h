@@ -80,6 +80,9 @@ inline Layout_drawing draw_layout(const Layout& result)
   const auto seam_map = result.seams();
   auto uv = [&](Mesh::Halfedge_index h) { return get(uv_map, h); };
   auto is_cut = [&](Mesh::Edge_index e) { return mesh.is_border(e) || get(seam_map, e); };
+  std::vector<char> handle_cut(mesh.number_of_edges() + mesh.number_of_removed_edges(), 0);
+  for(std::size_t e : result.report().parameterization.handles.cut_edge_indices)
+    if(e < handle_cut.size()) handle_cut[e] = 1;
   Layout_drawing drawing;
   svg::Layout_figure& layout = drawing.figure;
   for(Mesh::Face_index f : mesh.faces())
@@ -101,7 +104,7 @@ inline Layout_drawing draw_layout(const Layout& result)
     {
       if(mesh.is_border(h)) continue;
       const std::array<svg::Vec2, 2> segment{to_vec2(uv(mesh.prev(h))), to_vec2(uv(h))};
-      (mesh.is_border(e) ? layout.boundary : layout.seams).push_back(segment);
+      (mesh.is_border(e) ? layout.boundary : handle_cut[std::size_t(e)] ? layout.handle_seams : layout.seams).push_back(segment);
     }
   }
   // The loops around the cut disk: from a cut halfedge, the next one turns around its target.
@@ -161,11 +164,12 @@ inline void add_moved(svg::Layout_figure& figure, const svg::Layout_figure& part
     for(svg::Vec2& p : loop) p += shift;
     figure.domain.push_back(std::move(loop));
   }
-  for(const auto* segments : {&part.boundary, &part.seams})
-    for(auto s : *segments)
+  for(auto [from, to] : {std::make_pair(&part.boundary, &figure.boundary), std::make_pair(&part.seams, &figure.seams),
+                         std::make_pair(&part.handle_seams, &figure.handle_seams)})
+    for(auto s : *from)
     {
       for(svg::Vec2& p : s) p += shift;
-      (segments == &part.boundary ? figure.boundary : figure.seams).push_back(s);
+      to->push_back(s);
     }
   for(const auto& [q, k] : part.cones) figure.cones.emplace_back(q + shift, k);
 }

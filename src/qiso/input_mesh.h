@@ -7,7 +7,7 @@
 // structure and bounds every count they allocate from (header counts, per-face vertex
 // counts, PLY list lengths) by what the file can hold. The polygon soup is then repaired
 // where the repair is unambiguous and checked for everything the method needs (finite
-// coordinates, valid indices, manifold edges, an orientable, connected surface of genus 0).
+// coordinates, valid indices, manifold edges, an orientable surface).
 // Every refusal is an Input_error whose message names what was found and where.
 //
 // Accepted repairs, each counted in Input_repairs:
@@ -93,8 +93,8 @@ struct Input_repairs
   std::size_t repaired_degenerate_faces = 0; // zero-area triangles removed by flips or boundary cuts
 };
 
-/// The checked input: a triangulated, manifold, oriented surface, each connected component of
-/// genus 0.
+/// The checked input: a triangulated, manifold, oriented surface of any genus, in one or more
+/// connected components.
 ///
 /// The file's vertices are its vertex records (OFF, OBJ, PLY) or the distinct corner
 /// positions of its facets in the order of their first occurrence (STL). When nothing was
@@ -1176,59 +1176,6 @@ inline bool build_mesh(const std::vector<Point_3>& points, const std::vector<Pol
   return true;
 }
 
-/// The topology of one connected component of a mesh.
-struct Component_topology
-{
-  std::size_t vertices = 0, edges = 0, faces = 0, boundary_loops = 0;
-  long long euler_characteristic() const { return (long long)vertices - (long long)edges + (long long)faces; }
-  long long genus() const { return (2 - (long long)boundary_loops - euler_characteristic()) / 2; }
-};
-
-/// The connected components of the faces of `mesh`, across its edges, numbered by their
-/// first face (as the layout numbers them), with their topology.
-inline std::vector<Component_topology> component_topologies(const Mesh& mesh)
-{
-  std::vector<int> component(mesh.number_of_faces(), -1);
-  int components = 0;
-  for(auto f0 : faces(mesh))
-  {
-    if(component[f0] >= 0) continue;
-    std::vector<Mesh::Face_index> stack{f0};
-    component[f0] = components;
-    while(!stack.empty())
-    {
-      auto f = stack.back();
-      stack.pop_back();
-      for(auto h : CGAL::halfedges_around_face(mesh.halfedge(f), mesh))
-      {
-        auto g = mesh.face(mesh.opposite(h));
-        if(g != Mesh::null_face() && component[g] < 0)
-        {
-          component[g] = components;
-          stack.push_back(g);
-        }
-      }
-    }
-    ++components;
-  }
-  std::vector<Component_topology> t(static_cast<std::size_t>(components));
-  auto of = [&](Mesh::Halfedge_index h) -> Component_topology& {
-    return t[std::size_t(component[mesh.face(mesh.is_border(h) ? mesh.opposite(h) : h)])];
-  };
-  for(auto f : faces(mesh)) ++t[std::size_t(component[f])].faces;
-  for(auto e : edges(mesh)) ++of(mesh.halfedge(e)).edges;
-  for(auto v : vertices(mesh))
-    if(!mesh.is_isolated(v)) ++of(mesh.halfedge(v)).vertices;
-  std::vector<char> seen(mesh.number_of_halfedges(), 0);
-  for(auto h : halfedges(mesh))
-  {
-    if(!mesh.is_border(h) || seen[h]) continue;
-    ++of(h).boundary_loops;
-    for(auto g : CGAL::halfedges_around_face(h, mesh)) seen[g] = 1;
-  }
-  return t;
-}
-
 /// The closed chains of border halfedges of `mesh`.
 inline std::size_t count_boundary_loops(const Mesh& mesh)
 {
@@ -1251,7 +1198,7 @@ inline long long euler_characteristic(const Mesh& mesh)
 /// The steps of parse_input_mesh(), in the order run() takes them: the file's soup is read
 /// and checked, exact duplicate vertices (and STL corners) are merged, vertices of no face
 /// are left out, the edges are checked to be manifold, non-manifold vertices are split, the
-/// soup is oriented, then the mesh is built, checked to be of genus 0, triangulated and rid of its
+/// soup is oriented, then the mesh is built, triangulated and rid of its
 /// zero-area triangles. Each step refuses with an Input_error naming what it found.
 class Input_mesh_parser
 {
@@ -1282,7 +1229,6 @@ public:
       orient_faces(uses);
     }
     build_polygon_mesh();
-    check_genus_zero_topology();
     check_extent();
     triangulate_polygons();
     repair_degenerate_faces();
@@ -1614,26 +1560,6 @@ private:
       throw Input_error(at_ + ": the faces do not form a manifold polygon mesh");
     if(mesh_.number_of_vertices() != mesh_points_.size() || mesh_.number_of_faces() != soup_.size())
       throw Input_error(at_ + ": could not build a polygon mesh from the faces");
-  }
-
-  /// Every component of genus 0, with any number of boundary loops: the surfaces the method
-  /// takes (a disk, a disk with holes, a closed surface); the components of several are
-  /// laid out one by one.
-  void check_genus_zero_topology() const
-  {
-    const std::vector<Component_topology> components = component_topologies(mesh_);
-    for(std::size_t c = 0; c < components.size(); ++c)
-    {
-      const Component_topology& t = components[c];
-      if(t.genus() == 0) continue;
-      const std::string which = components.size() == 1 ? at_
-                                                       : at_ + ": component " + std::to_string(c + 1) + " of " +
-                                                           std::to_string(components.size()) + " (" +
-                                                           std::to_string(t.faces) + " faces)";
-      throw Input_error(which + " has genus " + std::to_string(t.genus()) + " (" + std::to_string(t.boundary_loops) +
-                        " boundary loop" + (t.boundary_loops == 1 ? "" : "s") + ", Euler characteristic " +
-                        std::to_string(t.euler_characteristic()) + "); the method takes surfaces of genus 0");
-    }
   }
 
   /// A bounding box diagonal of at least the minimal extent, far from underflow.

@@ -287,6 +287,30 @@ inline Json conformal_json(const QL::Conformal_solve_report& r)
   return c;
 }
 
+inline Json handles_json(const QL::Handle_holonomy_report& h)
+{
+  Json j = Json::object();
+  j["genus"] = h.genus;
+  j["loops"] = h.loops;
+  j["cut_edges"] = h.cut_edges;
+  auto list = [](const auto& values) {
+    Json a = Json::array();
+    for(const auto& v : values) a.push_back(v);
+    return a;
+  };
+  j["loop_faces"] = list(h.loop_faces);
+  j["residual_before"] = list(h.residual_before);
+  j["residual_after"] = list(h.residual_after);
+  j["field_margin"] = list(h.field_margin);
+  j["field_winding_over_pi"] = list(h.field_winding_over_pi);
+  j["iterations"] = h.iterations;
+  j["factorizations"] = h.factorizations;
+  j["flips"] = h.flips;
+  j["max_deformation"] = h.max_deformation;
+  j["seconds"] = h.seconds;
+  return j;
+}
+
 inline Json layout_json(const QL::Parameterization_report& r)
 {
   Json l = Json::object();
@@ -298,6 +322,7 @@ inline Json layout_json(const QL::Parameterization_report& r)
   l["flipped_triangles"] = r.flipped_triangles;
   l["max_boundary_alignment_error"] = r.max_boundary_alignment_error;
   l["max_layout_closure_error"] = r.max_layout_closure_error;
+  l["handles"] = handles_json(r.handles);
   return l;
 }
 

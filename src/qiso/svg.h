@@ -481,7 +481,8 @@ struct Layout_figure
   std::vector<char> flipped;                  ///< per face: negative or zero area in the layout
   std::vector<std::vector<Vec2>> domain;      ///< closed loops around the cut disk
   std::vector<std::array<Vec2, 2>> boundary;  ///< boundary edges
-  std::vector<std::array<Vec2, 2>> seams;     ///< cut edges, both sides
+  std::vector<std::array<Vec2, 2>> seams;     ///< cut edges of the cones and boundary loops, both sides
+  std::vector<std::array<Vec2, 2>> handle_seams; ///< cut edges of the handle loops, both sides
   std::vector<std::pair<Vec2, int>> cones;    ///< uv of every cone copy and its curvature / pi
   std::string title, subtitle;
 };
@@ -573,6 +574,12 @@ inline void write_layout_svg(std::ostream& os, const Layout_figure& fig)
     for(const auto& s : fig.seams) append_point(d, 'M', plot.map(s[0])), append_point(d, 'L', plot.map(s[1]));
     doc.path(d, "class=\"cuts\" fill=\"none\" stroke=\"#d62728\" stroke-width=\"1.6\" stroke-dasharray=\"5,3\"");
   }
+  if(!fig.handle_seams.empty())
+  {
+    std::string d;
+    for(const auto& s : fig.handle_seams) append_point(d, 'M', plot.map(s[0])), append_point(d, 'L', plot.map(s[1]));
+    doc.path(d, "class=\"handle-cuts\" fill=\"none\" stroke=\"#9467bd\" stroke-width=\"1.8\" stroke-dasharray=\"9,3\"");
+  }
   {
     std::string d;
     for(const auto& b : fig.boundary) append_point(d, 'M', plot.map(b[0])), append_point(d, 'L', plot.map(b[1]));
@@ -600,8 +607,14 @@ inline void write_layout_svg(std::ostream& os, const Layout_figure& fig)
   doc.text(Vec2(lx + 34, ly + 4), "boundary", 12);
   advance(100);
   doc.line(Vec2(lx, ly), Vec2(lx + 28, ly), "#d62728", 1.6, "stroke-dasharray=\"5,3\"");
-  doc.text(Vec2(lx + 34, ly + 4), "cuts", 12);
-  advance(75);
+  doc.text(Vec2(lx + 34, ly + 4), fig.handle_seams.empty() ? "cuts" : "cone cuts", 12);
+  advance(fig.handle_seams.empty() ? 75 : 105);
+  if(!fig.handle_seams.empty())
+  {
+    doc.line(Vec2(lx, ly), Vec2(lx + 28, ly), "#9467bd", 1.8, "stroke-dasharray=\"9,3\"");
+    doc.text(Vec2(lx + 34, ly + 4), "handle cuts", 12);
+    advance(115);
+  }
   doc.circle(Vec2(lx + 7, ly), 7, "#d62728");
   doc.text(Vec2(lx + 7, ly + 4), "+", 11, "middle", "fill=\"white\" font-weight=\"bold\"");
   doc.text(Vec2(lx + 19, ly + 4), "cone +\u03c0 (angle \u03c0)", 12);

@@ -807,8 +807,10 @@ TEST_F(Cli, TwoComponents)
 TEST_F(Cli, ComponentOfGenusOne)
 {
   Soup s = grid(8);
-  add_component(s, torus(8, false), 10);
-  expect_refused(file("grid_and_torus.off", to_off(s)), {"component 2 of 2 (128 faces)", "genus 1", "surfaces of genus 0"});
+  add_component(s, torus(24, false), 10);
+  expect_accepted(file("grid_and_torus.off", to_off(s)), "grid_and_torus");
+  const std::string report = slurp(dir / "grid_and_torus" / "report.json");
+  EXPECT_EQ(report_integer(report, "genus"), 1) << "summed over the components";
 }
 
 TEST_F(Cli, Annulus)
@@ -831,8 +833,12 @@ TEST_F(Cli, Annulus)
 
 TEST_F(Cli, GenusWithBoundary)
 {
-  // A torus with one quad removed: one boundary loop, genus 1.
-  expect_refused(file("holed_torus.off", to_off(torus(8, true))), {"genus 1", "1 boundary loop", "surfaces of genus 0"});
+  // A torus with one quad removed: one boundary loop, genus 1, two handle loops.
+  expect_accepted(file("holed_torus.off", to_off(torus(24, true))), "holed_torus");
+  const std::string report = slurp(dir / "holed_torus" / "report.json");
+  EXPECT_EQ(report_integer(report, "genus"), 1);
+  EXPECT_EQ(report_integer(report, "boundary_loops"), 1);
+  EXPECT_EQ(report_integer(report, "loops"), 2) << "layout.handles.loops";
 }
 
 TEST_F(Cli, NonOrientable)

@@ -1119,7 +1119,8 @@ TEST(Parameterization, RejectsInvalidConesAndSurfacesOfHigherGenus)
       if(!skipped) skipped = true;
       else handle.add_face(at(i, j), at(i + 1, j + 1), at(i, j + 1));
     }
-  EXPECT_NE(topology_message(handle).find("genus 1 (1 boundary loop"), std::string::npos) << topology_message(handle);
+  // Taken too (whatever the outcome with alpha = 0, not refused for its topology).
+  EXPECT_EQ(topology_message(handle).find("genus"), std::string::npos) << topology_message(handle);
 }
 
 TEST(Parameterization, ProjectiveWeightsPreserveCircumcircles)

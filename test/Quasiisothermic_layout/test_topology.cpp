@@ -1,10 +1,12 @@
 // Copyright (c) 2026 The Quasiisothermic_layout authors.
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
-// Surfaces of genus 0 other than disks: with holes and closed. The cut graph's topology,
+// Surfaces other than disks: with holes, closed, with handles. The cut graph's topology,
 // Gauss-Bonnet per boundary loop, and the whole pipeline on reference surfaces with exact
 // principal directions: a catenoid band, Enneper's surface with two holes, the roof with two
-// openings and a closed triaxial ellipsoid.
+// openings and a closed triaxial ellipsoid. For handles: the tree-cotree loops, the loop
+// turnings against the cone rule and known fields, the derivatives and the solve of the
+// holonomy constraints, and the pipeline on a closed torus and a genus-2 surface.
 
 #include <CGAL/Quasiisothermic_layout.h>
 
@@ -503,39 +505,419 @@ TEST(Components, OneComponentIsThePipeline)
   expect_bijective_maps(mesh, vertices, faces, layouts);
 }
 
-TEST(Components, ComponentOfGenusOneIsNamed)
+TEST(Components, ComponentOfGenusOneIsLaidOut)
 {
-  // A disk and a closed torus (8 x 8 quads, each split): the torus is refused by its number.
+  // A disk and a closed torus: each component is laid out, the torus with its two handle loops.
   const Reference_mesh& disk = reference("paraboloid", 400);
-  Reference_mesh torus;
-  const int n = 8;
-  for(int j = 0; j < n; ++j)
-    for(int i = 0; i < n; ++i)
-    {
-      const double u = 2 * QL::internal::pi * i / n, v = 2 * QL::internal::pi * j / n;
-      torus.points.emplace_back((2 + std::cos(v)) * std::cos(u), (2 + std::cos(v)) * std::sin(u), std::sin(v));
-    }
-  for(int j = 0; j < n; ++j)
-    for(int i = 0; i < n; ++i)
-    {
-      const int a = j * n + i, b = j * n + (i + 1) % n, c = ((j + 1) % n) * n + (i + 1) % n, d = ((j + 1) % n) * n + i;
-      torus.triangles.push_back({a, b, c});
-      torus.triangles.push_back({a, c, d});
-    }
+  const Reference_mesh torus = Reference_surfaces::make_closed_torus_mesh(3, 1, 800);
   Mesh mesh;
   Reference_surfaces::copy_to_polygon_mesh(side_by_side({&disk, &torus}, 10.0), mesh);
   Component_layouts layouts(mesh);
   ASSERT_EQ(layouts.number_of_components(), 2u);
+  EXPECT_EQ(layouts.topology(0).genus, 0);
   EXPECT_EQ(layouts.topology(1).genus, 1);
+  layouts.compute();
+  EXPECT_EQ(layouts.report(0).parameterization.handles.loops, 0u);
+  EXPECT_EQ(layouts.report(1).parameterization.handles.loops, 2u);
+  EXPECT_TRUE(CGAL::is_closed(layouts.layout(1).quad_mesh())) << "the torus's quad mesh is closed";
+}
+
+// ---------------------------------------------------------------------------------------
+// Surfaces with handles.
+// ---------------------------------------------------------------------------------------
+
+namespace {
+
+namespace QI = QL::internal;
+
+const Reference_mesh& closed_torus()
+{
+  static const Reference_mesh m = Reference_surfaces::make_closed_torus_mesh(3, 1, 3000);
+  return m;
+}
+
+const Reference_mesh& genus_two()
+{
+  static const Reference_mesh m = Reference_surfaces::make_genus_two_mesh(3000);
+  return m;
+}
+
+// The mesh of a reference, its flat index (edges numbered by the edge index map, as the
+// parameterization numbers them) and its input log lengths.
+struct Indexed_reference
+{
+  Mesh mesh;
+  QI::Indexed_triangle_mesh indexed;
+  std::vector<double> length, log_length;
+
+  explicit Indexed_reference(const Reference_mesh& ref)
+  {
+    Reference_surfaces::copy_to_polygon_mesh(ref, mesh);
+    indexed = QI::make_indexed_triangle_mesh(mesh, CGAL::parameters::edge_index_map(get(CGAL::edge_index, mesh)));
+    for(const auto& e : indexed.edge_vertices)
+    {
+      length.push_back((indexed.points[std::size_t(e[0])] - indexed.points[std::size_t(e[1])]).norm());
+      log_length.push_back(std::log(length.back()));
+    }
+  }
+
+  // The corner angles of the input metric.
+  std::vector<double> corner_angles() const
+  {
+    std::vector<double> angle(3 * indexed.number_of_faces());
+    for(std::size_t f = 0; f < indexed.number_of_faces(); ++f)
+    {
+      std::array<double, 3> l, a, cot;
+      for(int k = 0; k < 3; ++k) l[std::size_t(k)] = length[std::size_t(indexed.edge_opposite(int(f), k))];
+      QI::triangle_angles_from_lengths(l, a, cot);
+      for(int k = 0; k < 3; ++k) angle[3 * f + std::size_t(k)] = a[std::size_t(k)];
+    }
+    return angle;
+  }
+
+  // The line angles of the field `dmax` (per vertex), per edge of the flat index.
+  std::vector<double> edge_alpha(const std::vector<Vec3>& dmax)
+  {
+    auto d = mesh.add_property_map<vertex_descriptor, Kernel::Vector_3>("v:field_dmax").first;
+    for(auto v : mesh.vertices()) d[v] = Kernel::Vector_3(dmax[v].x(), dmax[v].y(), dmax[v].z());
+    auto alpha = mesh.add_property_map<Mesh::Edge_index, double>("e:field_alpha").first;
+    QL::compute_curvature_line_angles(mesh, d, alpha);
+    std::vector<double> a;
+    for(auto e : mesh.edges()) a.push_back(alpha[e]);
+    mesh.remove_property_map(d);
+    mesh.remove_property_map(alpha);
+    return a;
+  }
+};
+
+// The dual loop around interior vertex v, counterclockwise (v on its left).
+QI::Dual_loop loop_around(const QI::Indexed_triangle_mesh& mesh, int v)
+{
+  QI::Dual_loop loop;
+  const int begin = mesh.star_offsets[std::size_t(v)], end = mesh.star_offsets[std::size_t(v) + 1];
+  for(int j = begin; j < end; ++j)
+  {
+    loop.faces.push_back(mesh.star_corners[std::size_t(j)] / 3);
+    loop.edges.push_back(mesh.star_edges[std::size_t(j + 1 < end ? j + 1 : begin)]);
+  }
+  return loop;
+}
+
+std::vector<Vec3> exact_dmax(const Reference_mesh& ref)
+{
+  std::vector<Vec3> d;
+  for(const auto& f : ref.frames) d.push_back(f.dmax);
+  return d;
+}
+
+// The number of times a loop of faces winds around the z axis, from its face centroids.
+int winding_around_axis(const QI::Indexed_triangle_mesh& mesh, const QI::Dual_loop& loop)
+{
+  double turn = 0;
+  auto angle = [&](int f) {
+    Vec3 c = Vec3::Zero();
+    for(int v : mesh.corner_vertex[std::size_t(f)]) c += mesh.points[std::size_t(v)] / 3;
+    return std::atan2(c.y(), c.x());
+  };
+  for(std::size_t i = 0; i < loop.faces.size(); ++i)
+    turn += QI::wrap_to_pi(angle(loop.faces[(i + 1) % loop.faces.size()]) - angle(loop.faces[i]));
+  return int(std::lround(turn / (2 * QI::pi)));
+}
+
+} // namespace
+
+TEST(Handles, TreeCotreeCutsEverySurfaceIntoADisk)
+{
+  for(const Reference_mesh* ref : {&closed_torus(), &genus_two()})
+  {
+    Indexed_reference r(*ref);
+    const long long genus = QI::surface_topology(r.indexed).genus;
+    std::vector<char> cut(r.indexed.number_of_edges(), 0);
+    const QI::Handle_loops loops = QI::compute_handle_loops(r.indexed, genus, cut, {}, r.length);
+    ASSERT_EQ((long long)loops.dual_loops.size(), 2 * genus) << ref->name;
+    auto seam = r.mesh.add_property_map<Mesh::Edge_index, bool>("e:seam", false).first;
+    for(auto e : r.mesh.edges()) seam[e] = cut[std::size_t(e)] != 0;
+    EXPECT_EQ(cut_mesh_euler_characteristic(r.mesh, seam), 1) << ref->name << ": the cut mesh is a disk";
+    for(std::size_t l = 0; l < loops.dual_loops.size(); ++l)
+    {
+      const QI::Dual_loop& loop = loops.dual_loops[l];
+      std::size_t crossings = 0;
+      for(std::size_t i = 0; i < loop.faces.size(); ++i)
+      {
+        // Consecutive faces share the listed edge.
+        const auto& sides = r.indexed.edge_sides[std::size_t(loop.edges[i])];
+        const int a = loop.faces[i], b = loop.faces[(i + 1) % loop.faces.size()];
+        EXPECT_TRUE((sides[0] / 3 == a && sides[1] / 3 == b) || (sides[0] / 3 == b && sides[1] / 3 == a)) << ref->name;
+        if(cut[std::size_t(loop.edges[i])]) ++crossings;
+      }
+      EXPECT_EQ(crossings, 1u) << ref->name << ": dual loop " << l << " crosses the cut only at its generator";
+      EXPECT_EQ(loop.edges.back(), loops.generator_edges[l]);
+    }
+  }
+}
+
+TEST(Handles, TurningAroundAVertexIsItsAngleSumAndTheFieldsConeAngle)
+{
+  // The loop turning generalises the angle sum and the cone rule: around a vertex, the
+  // turning is the angle sum, and the field asks for 2 pi where it has no singularity:
+  // everywhere on the closed torus with its exact principal directions, and away from the
+  // umbilics on the genus-2 surface (the edge field's singularities lie in faces near them).
+  for(const Reference_mesh* ref : {&closed_torus(), &genus_two()})
+  {
+    Indexed_reference r(*ref);
+    const std::vector<double> angle = r.corner_angles(), alpha = r.edge_alpha(exact_dmax(*ref));
+    const double away = 5 * ref->mean_edge_length();
+    double worst = 0;
+    std::size_t regular = 0, regular_at_2pi = 0;
+    for(int v = 0; v < int(r.indexed.number_of_vertices()); ++v)
+    {
+      const QI::Dual_loop loop = loop_around(r.indexed, v);
+      const std::vector<QI::Loop_turn> turns = QI::loop_turns(r.indexed.side_edge, loop);
+      double sum = 0;
+      for(int j = r.indexed.star_offsets[std::size_t(v)]; j < r.indexed.star_offsets[std::size_t(v) + 1]; ++j)
+        sum += angle[std::size_t(r.indexed.star_corners[std::size_t(j)])];
+      worst = std::max(worst, std::abs(QI::loop_turning(turns, angle) - sum));
+      double nearest = 1e300;
+      for(const auto& u : ref->umbilics) nearest = std::min(nearest, (r.indexed.points[std::size_t(v)] - u.position).norm());
+      if(nearest < away) continue;
+      ++regular;
+      regular_at_2pi += QI::field_aligned_turning(turns, loop, angle, alpha) == 2 * QI::pi;
+    }
+    std::printf("%s: turning - angle sum up to %.2g; %zu of %zu vertices away from the umbilics ask for 2 pi\n",
+                ref->name.c_str(), worst, regular_at_2pi, regular);
+    EXPECT_LE(worst, 1e-12) << ref->name;
+    EXPECT_EQ(regular_at_2pi, regular) << ref->name;
+  }
+}
+
+TEST(Handles, HolonomyOfKnownFieldsOnTheTorus)
+{
+  // The principal field of a torus of revolution asks for no turning along any loop against
+  // the flat metric (its holonomy is trivial); the field turned by half the angle about the
+  // axis turns by pi once around the axis, so it asks for pi more along a loop that winds
+  // once around it, and nothing more along a meridian.
+  const Reference_mesh& ref = closed_torus();
+  Indexed_reference r(ref);
+  std::vector<char> cut(r.indexed.number_of_edges(), 0);
+  const QI::Handle_loops loops = QI::compute_handle_loops(r.indexed, 1, cut, {}, r.length);
+  std::vector<Vec3> twisted;
+  for(std::size_t v = 0; v < ref.points.size(); ++v)
+  {
+    const double half = 0.5 * std::atan2(ref.points[v].y(), ref.points[v].x());
+    twisted.push_back(std::cos(half) * ref.frames[v].dmax + std::sin(half) * ref.frames[v].dmin);
+  }
+  const std::vector<double> angle = r.corner_angles(), principal = r.edge_alpha(exact_dmax(ref)),
+                            turned = r.edge_alpha(twisted);
+  std::set<int> windings;
+  for(const QI::Dual_loop& loop : loops.dual_loops)
+  {
+    const std::vector<QI::Loop_turn> turns = QI::loop_turns(r.indexed.side_edge, loop);
+    const double a = QI::field_aligned_turning(turns, loop, angle, principal);
+    const double b = QI::field_aligned_turning(turns, loop, angle, turned);
+    const int winding = winding_around_axis(r.indexed, loop);
+    windings.insert(std::abs(winding));
+    EXPECT_NEAR(std::remainder(a, 2 * QI::pi), 0, 1e-12) << "a multiple of 2 pi";
+    EXPECT_NEAR(std::remainder(b - a - QI::pi * winding, 2 * QI::pi), 0, 1e-12) << "winding " << winding;
+  }
+  EXPECT_TRUE(windings.count(1) || windings.size() == 2) << "the two loops make a basis: one winds around the axis";
+}
+
+TEST(Handles, ConstrainedSystemDerivativesMatchFiniteDifferences)
+{
+  for(const Reference_mesh* ref : {&closed_torus(), &genus_two()})
+  {
+    Indexed_reference r(*ref);
+    const long long genus = QI::surface_topology(r.indexed).genus;
+    std::vector<char> cut(r.indexed.number_of_edges(), 0);
+    const QI::Handle_loops loops = QI::compute_handle_loops(r.indexed, genus, cut, {}, r.length);
+    const std::vector<double> target(r.indexed.number_of_vertices(), 2 * QI::pi),
+      loop_target(loops.dual_loops.size(), 0.0);
+    const QI::Intrinsic_triangulation tri(r.indexed, r.log_length, cut);
+    const QI::Holonomy_constrained_system system(tri, target, loops.dual_loops, loop_target);
+    std::mt19937 rng(3);
+    std::normal_distribution<double> normal;
+    std::vector<double> u(target.size()), w(r.length.size()), du(u.size()), dw(w.size());
+    for(double& x : u) x = 0.01 * normal(rng);
+    for(double& x : w) x = 0.01 * normal(rng);
+    for(double& x : du) x = normal(rng);
+    for(double& x : dw) x = normal(rng);
+    QI::Holonomy_constrained_system::State s, plus, minus;
+    system.evaluate(u, w, s);
+    ASSERT_EQ(s.degenerate, 0u);
+    const auto [angle_derivative, turning_derivative] = system.jacobian_times(s, du, dw);
+    const double h = 1e-6;
+    std::vector<double> up(u), um(u), wp(w), wm(w);
+    for(std::size_t i = 0; i < u.size(); ++i) up[i] += h * du[i], um[i] -= h * du[i];
+    for(std::size_t e = 0; e < w.size(); ++e) wp[e] += h * dw[e], wm[e] -= h * dw[e];
+    system.evaluate(up, wp, plus);
+    system.evaluate(um, wm, minus);
+    double angle_error = 0, turning_error = 0;
+    for(std::size_t i = 0; i < u.size(); ++i)
+      angle_error = std::max(angle_error, std::abs((plus.angle_error[i] - minus.angle_error[i]) / (2 * h) -
+                                                   angle_derivative[Eigen::Index(i)]));
+    for(Eigen::Index l = 0; l < turning_derivative.size(); ++l)
+      turning_error = std::max(turning_error, std::abs((plus.turning_error[l] - minus.turning_error[l]) / (2 * h) -
+                                                       turning_derivative[l]));
+    std::printf("%s: angle sums' derivative off by %.2g (of %.3g), turnings' by %.2g (of %.3g)\n", ref->name.c_str(),
+                angle_error, angle_derivative.cwiseAbs().maxCoeff(), turning_error, turning_derivative.cwiseAbs().maxCoeff());
+    EXPECT_LE(angle_error, 1e-6 * std::max(1.0, angle_derivative.cwiseAbs().maxCoeff())) << ref->name;
+    EXPECT_LE(turning_error, 1e-6 * std::max(1.0, turning_derivative.cwiseAbs().maxCoeff())) << ref->name;
+  }
+}
+
+namespace {
+
+// The genus-2 surface with a -pi cone at the vertex nearest each exact umbilic, its
+// conformal metric, its handle loops and their turnings in that metric.
+struct Genus_two_metric
+{
+  Indexed_reference r{genus_two()};
+  std::vector<char> cut;
+  QI::Handle_loops loops;
+  std::vector<double> target, u, turning;
+
+  Genus_two_metric()
+  {
+    const std::size_t n = r.indexed.number_of_vertices();
+    target.assign(n, 2 * QI::pi);
+    for(const auto& umbilic : genus_two().umbilics)
+    {
+      int nearest = 0;
+      for(int v = 0; v < int(n); ++v)
+        if((r.indexed.points[std::size_t(v)] - umbilic.position).norm() <
+           (r.indexed.points[std::size_t(nearest)] - umbilic.position).norm())
+          nearest = v;
+      target[std::size_t(nearest)] = 3 * QI::pi;
+    }
+    QL::Discrete_conformal_map_solver<Mesh> solver;
+    auto length_map = r.mesh.add_property_map<Mesh::Edge_index, double>("e:length").first;
+    for(auto e : r.mesh.edges()) length_map[e] = r.length[std::size_t(e)];
+    auto target_map = r.mesh.add_property_map<vertex_descriptor, double>("v:target").first;
+    auto u_map = r.mesh.add_property_map<vertex_descriptor, double>("v:u", 0).first;
+    for(auto v : r.mesh.vertices()) target_map[v] = target[std::size_t(v)];
+    solver.solve(r.mesh, length_map, target_map, u_map);
+    for(auto v : r.mesh.vertices()) u.push_back(u_map[v]);
+    cut.assign(r.indexed.number_of_edges(), 0);
+    loops = QI::compute_handle_loops(r.indexed, 2, cut, {}, r.length);
+    const QI::Intrinsic_triangulation tri(r.indexed, r.log_length, cut);
+    const std::vector<double> zero_targets(4, 0.0), w(r.length.size(), 0.0);
+    QI::Holonomy_constrained_system::State s;
+    QI::Holonomy_constrained_system(tri, target, loops.dual_loops, zero_targets).evaluate(u, w, s);
+    for(Eigen::Index l = 0; l < s.turning_error.size(); ++l) turning.push_back(s.turning_error[l]);
+  }
+};
+
+} // namespace
+
+TEST(Handles, ConstrainedSolveMeetsEveryLoop)
+{
+  // From the conformal metric, the loops are turned by 0.3 rad each, one way or the other:
+  // the solve meets the angle sums and the turnings to 1e-10, flipping where the metric
+  // needs it; shifting u by a constant (the gauge) changes nothing; a flat torus without
+  // cones cannot turn, which the solve says.
+  const Genus_two_metric g;
+  ASSERT_EQ(g.loops.dual_loops.size(), 4u);
+  for(double shift : {0.3, -0.3})
+  {
+    std::vector<double> loop_target;
+    for(double t : g.turning) loop_target.push_back(t + shift);
+    double deformation[2] = {0, 0};
+    for(double gauge : {0.0, 2.5})
+    {
+      // No edge fixed: the solve may flip any (the pipeline keeps its cut).
+      QI::Intrinsic_triangulation tri(g.r.indexed, g.r.log_length, std::vector<char>(g.cut.size(), 0));
+      std::vector<double> u = g.u;
+      for(double& x : u) x += gauge;
+      QL::Default_sparse_cholesky_solver_traits traits;
+      const QI::Holonomy_solve_result result =
+        QI::solve_conformal_with_holonomy(traits, tri, g.target, g.loops.dual_loops, loop_target, u, 1e-10, 50);
+      std::printf("shift %.1f, gauge %.1f: %zu Newton steps, residuals", shift, gauge, result.iterations);
+      for(std::size_t l = 0; l < 4; ++l)
+      {
+        std::printf(" %.2g -> %.2g", result.residual_before[l], result.residual_after[l]);
+        EXPECT_NEAR(result.residual_before[l], -shift, 1e-12);
+        EXPECT_LE(std::abs(result.residual_after[l]), 1e-10);
+      }
+      std::printf(", angle error %.2g, deformation up to %.3g (rms %.3g), %zu flips\n", result.max_angle_error,
+                  result.max_deformation, result.rms_deformation, result.flips);
+      EXPECT_LE(result.max_angle_error, 1e-10);
+      deformation[gauge == 0 ? 0 : 1] = result.rms_deformation;
+    }
+    // The flips of the line search follow round-off, so the metrics need not be the same
+    // edge for edge; the size of the deformation is.
+    EXPECT_NEAR(deformation[1], deformation[0], 0.1 * deformation[0]) << "the deformation does not depend on the gauge";
+  }
+
+  Indexed_reference torus(closed_torus());
+  std::vector<char> cut(torus.indexed.number_of_edges(), 0);
+  const QI::Handle_loops loops = QI::compute_handle_loops(torus.indexed, 1, cut, {}, torus.length);
+  QI::Intrinsic_triangulation tri(torus.indexed, torus.log_length, cut);
+  const std::vector<double> target(torus.indexed.number_of_vertices(), 2 * QI::pi), loop_target{0.2, 0.0};
+  std::vector<double> u;
+  {
+    // From the flat metric, where the deformations' effect vanishes.
+    auto length_map = torus.mesh.add_property_map<Mesh::Edge_index, double>("e:length").first;
+    for(auto e : torus.mesh.edges()) length_map[e] = torus.length[std::size_t(e)];
+    auto target_map = torus.mesh.add_property_map<vertex_descriptor, double>("v:target", 2 * QI::pi).first;
+    auto u_map = torus.mesh.add_property_map<vertex_descriptor, double>("v:u", 0).first;
+    QL::Discrete_conformal_map_solver<Mesh>().solve(torus.mesh, length_map, target_map, u_map);
+    for(auto v : torus.mesh.vertices()) u.push_back(u_map[v]);
+  }
+  QL::Default_sparse_cholesky_solver_traits traits;
   try
   {
-    layouts.compute();
-    ADD_FAILURE() << "a torus was laid out";
+    QI::solve_conformal_with_holonomy(traits, tri, target, loops.dual_loops, loop_target, u, 1e-10, 50);
+    ADD_FAILURE() << "a flat torus was given holonomy";
   }
-  catch(const std::invalid_argument& e)
+  catch(const std::runtime_error& e)
   {
-    const std::string message = e.what();
-    EXPECT_EQ(message.rfind("component 2 of 2 (128 faces): ", 0), 0u) << message;
-    EXPECT_NE(message.find("genus 1"), std::string::npos) << message;
+    EXPECT_NE(std::string(e.what()).find("no deformation changes"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Handles, WholePipelineOnTheClosedTorusAndTheGenusTwoSurface)
+{
+  for(const Reference_mesh* ref : {&closed_torus(), &genus_two()})
+  {
+    Mesh mesh;
+    Reference_surfaces::copy_to_polygon_mesh(*ref, mesh);
+    QL::Quasiisothermic_mesh_layout<Mesh> layout(mesh);
+    QL::Quasiisothermic_layout_options options;
+    options.cone_placement = QL::Cone_placement::nearest_vertex; // the exact directions stay known at the vertices
+    const auto& r = layout.compute(options);
+    ASSERT_TRUE(r.ran(QL::Pipeline_stage::optimize)) << ref->name;
+    const QL::Handle_holonomy_report& h = r.parameterization.handles;
+    const auto alpha = exact_alpha(mesh, *ref);
+    const QL::Modulus_statistics q = QL::compute_modulus(mesh, alpha, layout.uv());
+    const double residual = std::max({r.s_isothermic.after.planarity.max, r.s_isothermic.after.incircle.max,
+                                      r.s_isothermic.after.touch.max});
+    double worst_before = 0, worst_after = 0;
+    for(double x : h.residual_before) worst_before = std::max(worst_before, std::abs(x));
+    for(double x : h.residual_after) worst_after = std::max(worst_after, std::abs(x));
+    const Mesh& quads = layout.quad_mesh();
+    std::printf("%s: genus %lld, %zu cones, %zu loops (holonomy residual %.2g -> %.2g, %zu Newton steps), Q mean "
+                "%.3g max %.3g against the exact directions, seam defect %.2g, %zu of %zu faces quads, chi %ld, "
+                "S-isothermic residual %.2g, movement %.3g%%\n",
+                ref->name.c_str(), r.topology.genus, r.cones.size(), h.loops, worst_before, worst_after, h.iterations,
+                q.mean, q.max, r.seamless ? r.seamless->max_seam_defect : -1.0, r.s_isothermic.quads,
+                r.s_isothermic.faces, r.quad_mesh_euler_characteristic, residual, 100 * r.s_isothermic.max_displacement);
+    EXPECT_EQ(h.genus, ref == &closed_torus() ? 1 : 2);
+    EXPECT_EQ((long long)h.loops, 2 * h.genus);
+    EXPECT_LE(worst_after, 1e-9) << ref->name;
+    ASSERT_TRUE(r.seamless) << ref->name;
+    EXPECT_LE(r.seamless->max_seam_defect, 1e-6) << ref->name;
+    EXPECT_TRUE(CGAL::is_valid_polygon_mesh(quads)) << ref->name;
+    EXPECT_TRUE(CGAL::is_closed(quads)) << ref->name;
+    EXPECT_EQ(r.quad_mesh_euler_characteristic, 2 - 2 * h.genus) << ref->name;
+    if(ref == &closed_torus())
+    {
+      EXPECT_TRUE(r.cones.empty()) << "a torus of revolution has no umbilic";
+      EXPECT_LE(q.mean, 0.002);
+      EXPECT_EQ(r.s_isothermic.quads, r.s_isothermic.faces) << "quads only";
+      EXPECT_LE(residual, 1e-6);
+      EXPECT_LE(r.s_isothermic.max_displacement, 0.002);
+    }
+    else
+      EXPECT_GE(double(r.s_isothermic.quads), 0.85 * double(r.s_isothermic.faces));
   }
 }

@@ -63,14 +63,14 @@ struct Connected_component_layouts_visitor : Quasiisothermic_layout_visitor
 /// The other lengths of the options, in mean edge lengths, are of each component's own
 /// mean edge length: they are about how finely the surface is sampled.
 ///
-/// Every component must be one the pipeline takes; when one is not (genus 1, too small to
-/// hold a grid cell, a numerical failure), `compute()` throws for the whole mesh, naming the
+/// Every component must be one the pipeline takes; when one is not (too small to hold a
+/// grid cell, handles whose holonomy cannot be met, a numerical failure), `compute()` throws for the whole mesh, naming the
 /// component, rather than leave it out: results that silently lack a part of the input
 /// would look complete.
 ///
 /// \tparam TriangleMesh a model of `MutableFaceGraph`, `FaceListGraph`, `EdgeListGraph` and
-///         `HalfedgeListGraph` with triangle faces, whose components are oriented surfaces of
-///         genus 0, and whose `vertices()` and `faces()` list them in the order they were added
+///         `HalfedgeListGraph` with triangle faces, whose components are oriented surfaces,
+///         and whose `vertices()` and `faces()` list them in the order they were added
 /// \tparam PolygonMesh a model of `MutableFaceGraph` and `FaceListGraph` for the quad meshes.
 ///         <b>%Default:</b> `TriangleMesh`
 /// \tparam SolverTraits, ConformalSolver as for `Quasiisothermic_mesh_layout`
@@ -144,7 +144,7 @@ public:
   /// \name Computation
   /// @{
 
-  /// Checks that every component is a surface of genus 0, then lays out each one, from the
+  /// Checks that every component is one surface, then lays out each one, from the
   /// first, up to `options.last_stage`, and joins their quad meshes. `visitor` is told when
   /// each component and each of its stages starts and ends.
   ///
@@ -370,14 +370,14 @@ private:
            std::to_string(faces) + (faces == 1 ? " face" : " faces") + "): ";
   }
 
-  // Every component a surface of genus 0, before any is laid out.
+  // Every component one surface, before any is laid out.
   void check_components() const
   {
     for(std::size_t c = 0; c < number_of_components(); ++c)
     {
       try
       {
-        internal::check_genus_zero_surface(internal::make_indexed_triangle_mesh(component_mesh(c)));
+        internal::check_connected_surface(internal::make_indexed_triangle_mesh(component_mesh(c)));
       }
       catch(const std::invalid_argument& e)
       {

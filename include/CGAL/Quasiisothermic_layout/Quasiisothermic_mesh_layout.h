@@ -187,7 +187,7 @@ struct Quasiisothermic_layout_report
   bool free_boundary = false;
 
   // layout
-  Surface_topology topology; ///< of the input: genus 0, with any number of boundary loops
+  Surface_topology topology; ///< of the input: connected, of any genus, with any number of boundary loops
   std::size_t split_boundary_slivers = 0; ///< boundary edges split first
   Cone_choice cone_choice = Cone_choice::automatic; ///< where the cones came from
   /// The cones of the layout: the given ones in their order, the automatic ones sorted by vertex.
@@ -499,7 +499,7 @@ private:
   {
     if(options.cones == Cone_choice::given) report_.cones = given_cones_;
     report_.cone_choice = options.cones;
-    report_.topology = internal::check_genus_zero_surface(internal::make_indexed_triangle_mesh(tm_, parameters::vertex_point_map(vpm_)));
+    report_.topology = internal::check_connected_surface(internal::make_indexed_triangle_mesh(tm_, parameters::vertex_point_map(vpm_)));
     split_slivers(options.max_boundary_opposite_angle);
 
     detection_ = options.cone_detection;

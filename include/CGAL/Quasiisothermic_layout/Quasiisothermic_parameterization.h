@@ -11,6 +11,8 @@
 #include <CGAL/Quasiisothermic_layout/Sparse_cholesky_solver_traits.h>
 #include <CGAL/Quasiisothermic_layout/internal/Indexed_triangle_mesh.h>
 #include <CGAL/Quasiisothermic_layout/internal/Stopwatch.h>
+#include <CGAL/Quasiisothermic_layout/internal/handle_loops.h>
+#include <CGAL/Quasiisothermic_layout/internal/holonomy_constrained_solve.h>
 #include <CGAL/Quasiisothermic_layout/internal/intrinsic_delaunay.h>
 #include <CGAL/Quasiisothermic_layout/internal/line_angles.h>
 #include <CGAL/Quasiisothermic_layout/internal/surface_topology.h>
@@ -104,12 +106,46 @@ constexpr bool has_solver_traits_object_v = decltype(has_solver_traits_object<So
 
 /// \ingroup PkgQuasiisothermicLayoutRef
 ///
+/// The handles of a surface of genus \f$g \ge 1\f$: the \f$2g\f$ handle loops of the cut
+/// graph and the holonomy of the metric along them. The holonomy of a loop is measured as
+/// the turning of the edges it crosses in the development of its strip of faces; the
+/// curvature lines ask for a multiple of \f$\pi\f$ (their own turning against those
+/// edges). The residual is the holonomy minus that target: nonzero for the conformal
+/// metric in general, down to the solver's tolerance after the constrained solve.
+struct Handle_holonomy_report
+{
+  long long genus = 0;          ///< of the surface
+  std::size_t loops = 0;        ///< handle loops: \f$2g\f$
+  std::size_t cut_edges = 0;    ///< edges the handle loops add to the cut graph
+  std::vector<std::size_t> cut_edge_indices; ///< those edges, by their index in the edge index map
+  std::vector<std::size_t> loop_faces; ///< per loop: the number of faces it passes
+  std::vector<double> residual_before; ///< per loop, radians: of the conformal metric with the cones
+  std::vector<double> residual_after;  ///< per loop, radians: after the constrained solve
+  /// Per loop: the smallest distance to a half-integer of the field's turning per face over
+  /// \f$\pi\f$. Near 0 the field turns by about \f$\pi/2\f$ within a face (near an
+  /// umbilic), where the loop's target is ambiguous.
+  std::vector<double> field_margin;
+  /// Per loop: the multiple of \f$\pi\f$ by which the target differs from the field's own
+  /// (the correction is kept below \f$\pi/2\f$): 0 when the grid follows the field
+  /// along the loop, else the field turns by that many half-turns against the grid there,
+  /// which only more cones could avoid.
+  std::vector<long long> field_winding_over_pi;
+  std::size_t iterations = 0;     ///< Newton steps of the constrained solve
+  std::size_t factorizations = 0; ///< its sparse factorizations
+  std::size_t flips = 0;          ///< its intrinsic Delaunay flips (the metric's triangulation)
+  double max_deformation = 0;     ///< largest change of a log edge length beyond the conformal one
+  double seconds = 0;             ///< its time
+};
+
+/// \ingroup PkgQuasiisothermicLayoutRef
+///
 /// What `Quasiisothermic_parameterization::parameterize()` did.
 struct Parameterization_report
 {
   Boundary_angles_summary boundary; ///< the boundary angles \f$\theta_j\f$
   Gauss_bonnet_balance gauss_bonnet; ///< the cones against the boundary
   Conformal_solve_report conformal;  ///< what the conformal solver did
+  Handle_holonomy_report handles;    ///< the handle loops and their holonomy (genus at least 1)
   std::size_t cones = 0;             ///< the number of cones
   std::size_t seam_edges = 0;        ///< interior edges of the cut graph
   double surface_area = 0;        ///< 3D area of the mesh
@@ -127,17 +163,19 @@ struct Parameterization_report
 
 /// \ingroup PkgQuasiisothermicLayoutRef
 ///
-/// A quasiisothermic parameterization of a triangulated surface of genus 0 (Sechelmann,
-/// R&ouml;rig, Bobenko 2012, Sec. 4; the paper's disks, and surfaces with holes or closed): a
-/// discrete conformal map to the plane with cones, whose parameter lines meet every boundary
-/// edge at exactly the angle of the principal curvature line.
+/// A quasiisothermic parameterization of a connected triangulated surface (Sechelmann,
+/// R&ouml;rig, Bobenko 2012, Sec. 4; the paper's disks, and surfaces with holes, closed or
+/// with handles): a discrete conformal map to the plane with cones, whose parameter lines
+/// meet every boundary edge at exactly the angle of the principal curvature line.
 ///
 /// The steps, each with its own function in the package:
 /// 1. the boundary angles \f$\theta_j\f$ from \f$\alpha\f$ on the boundary edges
 ///    (`compute_boundary_angles()`), checked with the cones against Gauss-Bonnet
 ///    (`check_gauss_bonnet()`);
 /// 2. the cut graph: shortest paths that join the boundary loops (on a closed surface, the
-///    cones) into a tree, and from the other cones to it (`compute_cut_graph()`);
+///    cones) into a tree, and from the other cones to it (`compute_cut_graph()`); on a
+///    surface of genus \f$g \ge 1\f$, the \f$2g\f$ handle loops of a tree-cotree
+///    decomposition grown from that tree;
 /// 3. the conformal solve with angle sums \f$2\pi\f$ at ordinary interior vertices,
 ///    \f$2\pi - k\pi\f$ at cones, \f$\theta_j\f$ on the boundary (the `ConformalSolver`).
 ///    When it fails, or its metric has triangles that violate the triangle inequality (the
@@ -150,7 +188,10 @@ struct Parameterization_report
 ///    next to them can stay degenerate: the cut is then sought again around such a cut edge,
 ///    and one next to the boundary is an error (`split_boundary_slivers()` removes its
 ///    usual cause beforehand). `Conformal_solve_report::intrinsic_flips` says whether the
-///    flips were needed;
+///    flips were needed. On a surface with handles, the metric is then changed until its
+///    holonomy along every handle loop is the one the curvature lines ask for, up to a
+///    multiple of \f$\pi\f$ (`Handle_holonomy_report`; the user's manual says how), on the
+///    intrinsic Delaunay triangulations of its iterates (the cut edges do not flip);
 /// 4. a breadth-first layout of the cut disk with the new lengths, started with one boundary
 ///    edge (on a closed surface, one cut edge) at its angle \f$\alpha\f$ from the \f$v\f$
 ///    axis: by construction every boundary
@@ -169,7 +210,7 @@ struct Parameterization_report
 /// with cuts then goes to `make_seamless()`.
 ///
 /// \tparam TriangleMesh a model of `FaceListGraph` and `EdgeListGraph`: a connected
-///         triangulated surface of genus 0, oriented (the orientation gives the normal of the \f$\alpha\f$ convention)
+///         triangulated surface, oriented (the orientation gives the normal of the \f$\alpha\f$ convention)
 /// \tparam ConformalSolver a model of `ConformalSolver`. The intrinsic Delaunay solve of
 ///         step 3 factorizes with its linear algebra: its traits object when it has
 ///         `solver_traits()`, else a default-constructed `Solver_traits` when it has that
@@ -213,13 +254,14 @@ public:
   /// \param seam receives the cut graph: `true` on its edges
   /// \param np optional `vertex_point_map`
   ///
-  /// \throws std::invalid_argument when the mesh is not a connected surface of genus 0 or a cone is
+  /// \throws std::invalid_argument when the mesh is not one connected surface or a cone is
   ///         invalid (boundary vertex, repeated vertex, curvature 0 or above pi);
   ///         `Gauss_bonnet_error` when the cones do not make up the curvature the boundary
   ///         requires; `Conformal_map_error` when the `ConformalSolver` fails on a mesh with
   ///         edges of zero length, when the intrinsic Delaunay solve fails too (it keeps
-  ///         degenerate triangles next to the edges that may not flip), or when the layout
-  ///         does not close up. Nothing is written to the output maps then.
+  ///         degenerate triangles next to the edges that may not flip), when the
+  ///         holonomy-constrained solve of a surface with handles fails,
+  ///         or when the layout does not close up. Nothing is written to the output maps then.
   template <class EdgeAngleMap, class HalfedgeUVMap, class VertexLogScaleMap, class EdgeSeamMap,
             class NamedParameters = parameters::Default_named_parameters>
   Parameterization_report parameterize(const TriangleMesh& tm, EdgeAngleMap alpha, const std::vector<Cone_type>& cones,
@@ -237,12 +279,15 @@ public:
     const auto eim = CGAL::get_initialized_edge_index_map(tm);
     const internal::Indexed_triangle_mesh mesh =
       internal::make_indexed_triangle_mesh(tm, parameters::vertex_point_map(vpm).edge_index_map(eim));
-    internal::check_genus_zero_surface(mesh);
+    const Surface_topology topology = internal::check_connected_surface(mesh);
     const internal::Indexed_triangle_mesh_descriptors<TriangleMesh> handles(tm, mesh, parameters::edge_index_map(eim));
     const std::size_t n = mesh.number_of_vertices(), ne = mesh.number_of_edges(), nf = mesh.number_of_faces();
 
     Parameterization_report report;
     report.cones = cones.size();
+    report.handles.genus = topology.genus;
+    std::vector<int> cone_vertices;
+    for(const Cone_type& c : cones) cone_vertices.push_back(int(get(vim, c.vertex)));
 
     // Cones: interior, distinct, curvature in {..., -2, -1, 1}.
     std::vector<double> target(n, 2 * pi);
@@ -320,6 +365,7 @@ public:
     // the boundary, do not flip; should a triangle next to a cut edge stay degenerate, the
     // paths are sought again around that edge.
     std::vector<char> cut(ne, 0), avoid(ne, 0);
+    internal::Handle_loops handle_loops;
     internal::Intrinsic_triangulation input_triangulation(mesh, log_length, cut);
     internal::Intrinsic_triangulation triangulation = input_triangulation;
     const internal::Stopwatch flip_watch;
@@ -327,9 +373,20 @@ public:
     {
       report.seam_edges = internal::compute_cut_graph_avoiding(tm, cones, boost::make_iterator_property_map(cut.begin(), eim),
                                                                vpm, avoid);
+      if(topology.genus > 0)
+      {
+        handle_loops = internal::compute_handle_loops(mesh, topology.genus, cut, cone_vertices, length);
+        report.seam_edges += handle_loops.cut_edges.size();
+      }
       input_triangulation = internal::Intrinsic_triangulation(mesh, log_length, cut);
       triangulation = input_triangulation;
       if(!need_flips) break;
+      if(topology.genus > 0)
+      {
+        // The holonomy-constrained solve flips as it goes, from the input metric.
+        std::fill(u.begin(), u.end(), 0.0);
+        break;
+      }
       // From the input metric: the degenerate solution can be arbitrarily far from the flat one.
       std::fill(u.begin(), u.end(), 0.0);
       internal::Intrinsic_solve_result flipped;
@@ -363,12 +420,13 @@ public:
           std::to_string(flipped.boundary_edges_at_degenerate_triangles) + " boundary and " +
           std::to_string(flipped.cut_edges_at_degenerate_triangles.size()) + " cut edges, which may not flip");
     }
-    if(need_flips)
+    if(need_flips && topology.genus == 0)
     {
       report.conformal.solver += (report.conformal.solver.empty() ? "" : ", then ");
       report.conformal.solver += "intrinsic Delaunay (Ptolemy flips)";
       report.conformal.seconds += flip_watch.seconds();
     }
+    if(topology.genus > 0) meet_handle_holonomy(mesh, handles, alpha, handle_loops, target, triangulation, u, report);
     double mean_u = 0;
     for(double x : u) mean_u += x / double(n);
     for(double& x : u) x -= mean_u;
@@ -440,19 +498,106 @@ public:
   }
 
 private:
-  // The solve on the intrinsic triangulation, with the linear algebra of the conformal
-  // solver: its traits object when it gives access to it, else one of its `Solver_traits`
-  // type, else the default.
-  internal::Intrinsic_solve_result solve_with_intrinsic_flips(internal::Intrinsic_triangulation& triangulation,
-                                                              const std::vector<double>& target, std::vector<double>& u)
+  // Calls `f` with the linear algebra of the conformal solver: its traits object when it
+  // gives access to it, else one of its `Solver_traits` type, else the default.
+  template <class Function>
+  auto with_solver_traits(const Function& f)
   {
     if constexpr(internal::has_solver_traits_object_v<ConformalSolver>)
-      return internal::solve_conformal_with_intrinsic_flips(solver_.solver_traits(), triangulation, target, u, 1e-10, 100);
+      return f(solver_.solver_traits());
     else
     {
       internal::Conformal_solver_traits<ConformalSolver> traits;
-      return internal::solve_conformal_with_intrinsic_flips(traits, triangulation, target, u, 1e-10, 100);
+      return f(traits);
     }
+  }
+
+  // The solve on the intrinsic triangulation.
+  internal::Intrinsic_solve_result solve_with_intrinsic_flips(internal::Intrinsic_triangulation& triangulation,
+                                                              const std::vector<double>& target, std::vector<double>& u)
+  {
+    return with_solver_traits([&](auto& traits) {
+      return internal::solve_conformal_with_intrinsic_flips(traits, triangulation, target, u, 1e-10, 100);
+    });
+  }
+
+  // On a surface with handles: the holonomy the field asks of every handle loop, and the
+  // solve that gives the metric of `triangulation` and `u` (the conformal one on entry)
+  // those holonomies along with the angle sums `target`.
+  template <class EdgeAngleMap>
+  void meet_handle_holonomy(const internal::Indexed_triangle_mesh& mesh,
+                            const internal::Indexed_triangle_mesh_descriptors<TriangleMesh>& handles, EdgeAngleMap alpha,
+                            const internal::Handle_loops& loops, const std::vector<double>& target,
+                            internal::Intrinsic_triangulation& triangulation, std::vector<double>& u,
+                            Parameterization_report& report)
+  {
+    const internal::Stopwatch watch;
+    const std::size_t nf = mesh.number_of_faces(), ne = mesh.number_of_edges();
+    std::vector<double> input_angle(3 * nf), edge_alpha(ne);
+    {
+      const std::vector<double> zero(mesh.number_of_vertices(), 0.0);
+      std::array<double, 3> x, angle, cot;
+      for(std::size_t f = 0; f < nf; ++f)
+      {
+        triangulation.face_angles(f, zero, x, angle, cot);
+        for(int k = 0; k < 3; ++k) input_angle[3 * f + std::size_t(k)] = angle[std::size_t(k)];
+      }
+    }
+    std::vector<double> conformal_angle(3 * nf);
+    {
+      std::array<double, 3> x, angle, cot;
+      for(std::size_t f = 0; f < nf; ++f)
+      {
+        triangulation.face_angles(f, u, x, angle, cot);
+        for(int k = 0; k < 3; ++k) conformal_angle[3 * f + std::size_t(k)] = angle[std::size_t(k)];
+      }
+    }
+    for(std::size_t e = 0; e < ne; ++e) edge_alpha[e] = get(alpha, handles.edge_handles[e]);
+    std::vector<std::vector<internal::Loop_turn>> turns;
+    std::vector<double> loop_target;
+    Handle_holonomy_report& h = report.handles;
+    for(const internal::Dual_loop& loop : loops.dual_loops)
+    {
+      turns.push_back(internal::loop_turns(mesh.side_edge, loop));
+      double margin = 0;
+      loop_target.push_back(internal::field_aligned_turning(turns.back(), loop, input_angle, edge_alpha, &margin));
+      h.field_margin.push_back(margin);
+      // The grid continues across the cut for any multiple of pi: the one nearest the
+      // conformal metric's, so that the correction stays below pi/2. Another than the
+      // field's own leaves the field winding against the grid along the loop.
+      const double conformal_turning = internal::loop_turning(turns.back(), conformal_angle);
+      const double winding = std::round((conformal_turning - loop_target.back()) / internal::pi);
+      loop_target.back() += winding * internal::pi;
+      h.field_winding_over_pi.push_back((long long)winding);
+      h.loop_faces.push_back(loop.faces.size());
+    }
+    h.loops = turns.size();
+    h.cut_edges = loops.cut_edges.size();
+    h.cut_edge_indices.assign(loops.cut_edges.begin(), loops.cut_edges.end());
+    internal::Holonomy_solve_result solved;
+    try
+    {
+      solved = with_solver_traits([&](auto& traits) {
+        return internal::solve_conformal_with_holonomy(traits, triangulation, target, loops.dual_loops, loop_target, u,
+                                                       1e-10, 50);
+      });
+    }
+    catch(const std::runtime_error& e)
+    {
+      throw Conformal_map_error(e.what());
+    }
+    h.residual_before = solved.residual_before;
+    h.residual_after = solved.residual_after;
+    h.iterations = solved.iterations;
+    h.factorizations = solved.factorizations;
+    h.seconds = watch.seconds();
+    h.flips = solved.flips;
+    report.conformal.intrinsic_flips += solved.flips;
+    report.conformal.solver += (report.conformal.solver.empty() ? "" : ", then ");
+    report.conformal.solver += "holonomy-constrained Newton";
+    if(solved.flips > 0) report.conformal.solver += " (intrinsic Delaunay flips)";
+    h.max_deformation = solved.max_deformation;
+    report.conformal.max_angle_error = solved.max_angle_error;
   }
 
   // Rotates the layout by the angle that best fits the line angles of the edges: the

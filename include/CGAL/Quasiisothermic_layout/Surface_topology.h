@@ -11,9 +11,9 @@ namespace Quasiisothermic_layout {
 
 /// \ingroup PkgQuasiisothermicLayoutRef
 ///
-/// The topology of a triangulated surface. The layout takes connected surfaces of genus 0:
-/// a disk (one boundary loop), a disk with holes (several), a closed surface (none); a mesh
-/// of several, `Connected_component_layouts`.
+/// The topology of a triangulated surface. The layout takes connected surfaces of any
+/// genus with any number of boundary loops (a disk, a disk with holes, a closed surface, a
+/// surface with handles); a mesh of several components, `Connected_component_layouts`.
 struct Surface_topology
 {
   std::size_t components = 0;     ///< connected components of faces (across edges)

@@ -245,6 +245,7 @@ std::size_t compute_cut_graph_avoiding(const TriangleMesh& tm,
 ///
 /// On a disk this is the shortest path of every cone to the boundary; all paths come from
 /// one shortest-path forest rooted at the boundary, so their union is a forest attached to it.
+/// On a surface with handles `Quasiisothermic_parameterization` adds the handle loops.
 ///
 /// \tparam TriangleMesh a model of `FaceListGraph` and `EdgeListGraph`, connected, of genus 0
 /// \tparam EdgeSeamMap a read-write property map from edges to `bool` (or `char`); every edge is written

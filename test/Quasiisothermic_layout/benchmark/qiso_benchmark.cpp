@@ -9,7 +9,8 @@
 //
 // Sections: curvature, conformal, cones, remesh, s_isothermic, scale (whole processes on the
 // roof against CGAL's parameterizers), closed (the layout stage on a closed ellipsoid against
-// the roof disk, with its memory exponent). Without --section, all of them.
+// the roof disk, with its memory exponent), handles (the holonomy-constrained solve against
+// the unconstrained one on a closed torus). Without --section, all of them.
 //
 // --qiso runs another qiso binary in the whole-process rows (e.g. a copy, so that a
 // rebuild during a long run does not change the program measured).
@@ -24,6 +25,7 @@
 #include "bench_s_isothermic.h"
 #include "bench_scale.h"
 #include "bench_closed.h"
+#include "bench_handles.h"
 
 #include <algorithm>
 #include <cstdlib>

@@ -54,7 +54,7 @@ void check_accepted(const qiso::Input_mesh& input)
     ++loops;
     for(auto g : CGAL::halfedges_around_face(h, m)) seen[g] = 1;
   }
-  // The connected components (across edges): each of genus 0, so chi = 2 components - loops.
+  // The connected components (across edges).
   std::vector<char> reached(m.number_of_faces(), 0);
   long long components = 0;
   for(auto start : faces(m))
@@ -77,7 +77,9 @@ void check_accepted(const qiso::Input_mesh& input)
     }
   }
   const long long chi = (long long)m.number_of_vertices() - (long long)m.number_of_edges() + (long long)m.number_of_faces();
-  if(chi != 2 * components - (long long)loops) finding("every component of genus 0 (Euler characteristic 2 components - boundary loops)");
+  // Summed over the components, chi = 2 components - loops - 2 genus with the genus >= 0.
+  const long long twice_genus = 2 * components - (long long)loops - chi;
+  if(twice_genus < 0 || twice_genus % 2 != 0) finding("an orientable surface (2 components - boundary loops - chi even and >= 0)");
   for(auto v : vertices(m))
   {
     const auto& p = m.point(v);

@@ -4,24 +4,31 @@
 // Analytic reference surfaces for tests and benchmarks: smooth charts X(s,t) sampled on
 // irregular (Poisson-disk, constrained Delaunay) triangulations of planar domains, with
 // the exact principal curvatures and directions at every vertex, the exact umbilics and
-// their indices, and, for isothermic charts, the exact isothermic coordinates (s,t).
+// their indices, and, for isothermic charts, the exact isothermic coordinates (s,t). Closed
+// surfaces too: an ellipsoid, a torus of revolution and a genus-2 implicit surface.
 //
 // Sign conventions follow the package: the normal is Xs x Xt (counterclockwise triangles
-// in the (s,t) plane), and a curvature is positive where the surface bends towards it
-// (the convention of CGAL::Monge_via_jet_fitting).
+// in the (s,t) plane; on closed surfaces, the outward normal), and a curvature is positive
+// where the surface bends towards it (the convention of CGAL::Monge_via_jet_fitting).
 
 #ifndef QISO_TEST_REFERENCE_SURFACES_H
 #define QISO_TEST_REFERENCE_SURFACES_H
 
 #include <CGAL/Quasiisothermic_layout/internal/constants.h>
 
+#include <CGAL/Complex_2_in_triangulation_3.h>
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/IO/facets_in_complex_2_to_triangle_mesh.h>
+#include <CGAL/Implicit_surface_3.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/Surface_mesh_default_triangulation_3.h>
 #include <CGAL/boost/graph/Euler_operations.h>
 #include <CGAL/convex_hull_3.h>
+#include <CGAL/make_surface_mesh.h>
 
 #include <Eigen/Dense>
 
@@ -34,8 +41,10 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <set>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace Reference_surfaces {
@@ -176,10 +185,11 @@ inline Eigen::Matrix2d shape_operator_in_frame(const Chart_point& c, Vec3* e1_ou
   return A.transpose() * IIc * A;
 }
 
-inline Principal_frame principal_frame(const Chart_point& c)
+/// The principal curvatures and directions of the shape operator `B`, given as its matrix in
+/// the positively oriented orthonormal frame (e1, e2, n); `dmax_st` is left zero.
+inline Principal_frame principal_frame_of_form(const Eigen::Matrix2d& B, const Vec3& e1, const Vec3& e2,
+                                               const Vec3& n)
 {
-  Vec3 e1, e2, n;
-  const Eigen::Matrix2d B = shape_operator_in_frame(c, &e1, &e2, &n);
   const double mean = 0.5 * (B(0, 0) + B(1, 1));
   const double a = 0.5 * (B(0, 0) - B(1, 1)), b = B(0, 1);
   const double rad = std::hypot(a, b);
@@ -190,11 +200,61 @@ inline Principal_frame principal_frame(const Chart_point& c)
   f.dmax = std::cos(phi) * e1 + std::sin(phi) * e2;
   f.normal = n;
   f.dmin = f.dmax.cross(n); // (dmin, dmax, n) positively oriented
+  return f;
+}
+
+/// The parameter-plane vector (ds, dt) with X_s ds + X_t dt = d, for a tangent vector d.
+inline Vec2 chart_direction(const Chart_point& c, const Vec3& d)
+{
   Eigen::Matrix<double, 3, 2> J;
   J.col(0) = c.Xs;
   J.col(1) = c.Xt;
-  f.dmax_st = (J.transpose() * J).ldlt().solve(J.transpose() * f.dmax);
+  return (J.transpose() * J).ldlt().solve(J.transpose() * d);
+}
+
+inline Principal_frame principal_frame(const Chart_point& c)
+{
+  Vec3 e1, e2, n;
+  const Eigen::Matrix2d B = shape_operator_in_frame(c, &e1, &e2, &n);
+  Principal_frame f = principal_frame_of_form(B, e1, e2, n);
+  f.dmax_st = chart_direction(c, f.dmax);
   return f;
+}
+
+/// The same principal frame seen from the other side of the surface: opposite normal and
+/// curvatures, so dmax and dmin exchange (and (dmin, dmax, normal) stays positive).
+inline Principal_frame opposite_side(const Principal_frame& f, const Chart_point& c)
+{
+  Principal_frame g;
+  g.kmax = -f.kmin;
+  g.kmin = -f.kmax;
+  g.normal = -f.normal;
+  g.dmax = f.dmin;
+  g.dmin = f.dmax;
+  g.dmax_st = chart_direction(c, g.dmax);
+  return g;
+}
+
+/// The shape operator of an implicit surface F = 0 at one of its points, from the gradient and
+/// the Hessian H of F there: -P H P / |grad F|, P the projection onto the tangent plane, for the
+/// normal along the gradient.
+inline Eigen::Matrix3d implicit_shape_operator(const Vec3& gradient, const Eigen::Matrix3d& hessian)
+{
+  const Vec3 n = gradient.normalized();
+  const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - n * n.transpose();
+  return -P * hessian * P / gradient.norm();
+}
+
+/// The exact principal frame of an implicit surface F = 0 at one of its points, from the
+/// gradient and the Hessian of F there; `dmax_st` is left zero.
+inline Principal_frame implicit_frame(const Vec3& gradient, const Eigen::Matrix3d& hessian)
+{
+  const Vec3 n = gradient.normalized();
+  const Eigen::Matrix3d B = implicit_shape_operator(gradient, hessian);
+  const Vec3 e1 = n.unitOrthogonal(), e2 = n.cross(e1);
+  Eigen::Matrix2d B2;
+  B2 << e1.dot(B * e1), e1.dot(B * e2), e2.dot(B * e1), e2.dot(B * e2);
+  return principal_frame_of_form(B2, e1, e2, n);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -503,19 +563,18 @@ inline Vec2 traceless_shape(const Surface& S, const Vec2& p)
   return Vec2(0.5 * (B(0, 0) - B(1, 1)), B(0, 1));
 }
 
-/// Winding number of the traceless shape operator around a small circle, i.e. twice the
-/// index of the curvature line field at `p`.
-inline int twice_index_at(const Surface& S, const Vec2& p, double radius)
+/// The winding number of the plane vector field w(a), a in [0, 2 pi], about the origin.
+template <class Field>
+int winding_number(const Field& w)
 {
   const int n = 256;
   double total = 0;
-  Vec2 w0 = traceless_shape(S, p + Vec2(radius, 0));
+  Vec2 w0 = w(0.0);
   double prev = std::atan2(w0.y(), w0.x());
   for(int i = 1; i <= n; ++i)
   {
-    double a = 2 * pi * i / n;
-    Vec2 w = traceless_shape(S, p + radius * Vec2(std::cos(a), std::sin(a)));
-    double cur = std::atan2(w.y(), w.x());
+    Vec2 wi = w(2 * pi * i / n);
+    double cur = std::atan2(wi.y(), wi.x());
     double d = cur - prev;
     while(d > pi) d -= 2 * pi;
     while(d < -pi) d += 2 * pi;
@@ -523,6 +582,13 @@ inline int twice_index_at(const Surface& S, const Vec2& p, double radius)
     prev = cur;
   }
   return static_cast<int>(std::lround(total / (2 * pi)));
+}
+
+/// Winding number of the traceless shape operator around a small circle, i.e. twice the
+/// index of the curvature line field at `p`.
+inline int twice_index_at(const Surface& S, const Vec2& p, double radius)
+{
+  return winding_number([&](double a) { return traceless_shape(S, p + radius * Vec2(std::cos(a), std::sin(a))); });
 }
 
 /// All umbilics inside the domain, found by a dense seed grid and Newton refinement to
@@ -582,7 +648,7 @@ struct Reference_mesh
   std::string name;
   bool isothermic = false;
   std::vector<Vec3> points;
-  std::vector<std::array<int, 3>> triangles; // counterclockwise in (s,t)
+  std::vector<std::array<int, 3>> triangles; // counterclockwise in (s,t); outwards when closed
   std::vector<Vec2> parameters;              // (s,t) of every vertex
   std::vector<Principal_frame> frames;       // exact principal frame of every vertex
   std::vector<Umbilic> umbilics;             // exact isolated umbilics inside the domain
@@ -850,10 +916,7 @@ inline Reference_mesh make_reference_mesh(const Surface& S, int target_vertices,
       if(S.continued_dmax && p.norm() > 0) f.dmax = S.continued_dmax(p);
       f.dmax = (f.dmax - f.dmax.dot(f.normal) * f.normal).normalized();
       f.dmin = f.dmax.cross(f.normal);
-      Eigen::Matrix<double, 3, 2> J;
-      J.col(0) = c.Xs;
-      J.col(1) = c.Xt;
-      f.dmax_st = (J.transpose() * J).ldlt().solve(J.transpose() * f.dmax);
+      f.dmax_st = chart_direction(c, f.dmax);
     }
     mesh.frames.push_back(f);
   }
@@ -881,28 +944,73 @@ inline Reference_mesh make_reference_mesh(const std::string& name, int target_ve
   return m;
 }
 
+namespace internal {
+
+/// Dart throwing in space: of `candidates` draws, keeps every point farther than `h` from all
+/// the points kept before it. `draw(rng, point, payload)` makes one draw and returns false when
+/// it rejects it; `kept` is set to the payloads of the kept points, in the order of the draws.
+template <class Payload, class Draw>
+void dart_throwing(double h, std::size_t candidates, std::mt19937_64& rng, Draw&& draw, std::vector<Payload>& kept)
+{
+  std::map<std::array<long long, 3>, std::vector<int>> grid; // cells of side h
+  auto key = [h](const Vec3& p) {
+    return std::array<long long, 3>{(long long)std::floor(p.x() / h), (long long)std::floor(p.y() / h),
+                                    (long long)std::floor(p.z() / h)};
+  };
+  kept.clear();
+  std::vector<Vec3> points;
+  Vec3 p;
+  Payload payload;
+  for(std::size_t k = 0; k < candidates; ++k)
+  {
+    if(!draw(rng, p, payload)) continue;
+    const auto cell = key(p);
+    bool free = true;
+    for(long long i = -1; i <= 1 && free; ++i)
+      for(long long j = -1; j <= 1 && free; ++j)
+        for(long long l = -1; l <= 1 && free; ++l)
+        {
+          const auto it = grid.find({cell[0] + i, cell[1] + j, cell[2] + l});
+          if(it == grid.end()) continue;
+          for(int q : it->second)
+            if((points[std::size_t(q)] - p).norm() < h) free = false;
+        }
+    if(!free) continue;
+    grid[cell].push_back(int(points.size()));
+    points.push_back(p);
+    kept.push_back(payload);
+  }
+}
+
+/// A Poisson-disk sample of about `target` points of a surface of the given area, drawn by
+/// `make_draw()` (a fresh draw functor for `dart_throwing` per try, all from `seed`): the
+/// spacing is corrected from the count until it is within 4% of the target, in three tries.
+template <class Payload, class Make_draw>
+std::vector<Payload> poisson_disk_sample(double area, int target, unsigned seed, Make_draw&& make_draw)
+{
+  double h = std::sqrt(area / (0.70 * target)); // Poisson-disk packing density
+  std::vector<Payload> sample;
+  for(int attempt = 0; attempt < 3; ++attempt)
+  {
+    std::mt19937_64 rng(seed);
+    dart_throwing(h, std::size_t(40) * target, rng, make_draw(), sample);
+    const double ratio = double(sample.size()) / target;
+    if(std::abs(ratio - 1) < 0.04) break;
+    h *= std::sqrt(ratio);
+  }
+  return sample;
+}
+
+} // namespace internal
+
 /// The exact principal frame of the ellipsoid with semi-axes `axes` at the point of it
 /// nearest along the ray from the centre through `q`, outward normal.
 inline Principal_frame ellipsoid_frame(const Vec3& axes, const Vec3& q)
 {
   const Vec3 p = q / axes.cwiseInverse().cwiseProduct(q).norm();
-  // The shape operator -P H P / |grad F| on the tangent plane, H the Hessian of F.
+  // F = sum x_i^2 / a_i^2 - 1.
   const Vec3 gradient = 2 * axes.cwiseInverse().cwiseAbs2().cwiseProduct(p);
-  const Vec3 n = gradient.normalized();
-  const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - n * n.transpose();
-  const Eigen::Matrix3d B = -P * Eigen::Matrix3d(2 * axes.cwiseInverse().cwiseAbs2().asDiagonal()) * P / gradient.norm();
-  const Vec3 e1 = n.unitOrthogonal(), e2 = n.cross(e1);
-  Eigen::Matrix2d B2;
-  B2 << e1.dot(B * e1), e1.dot(B * e2), e2.dot(B * e1), e2.dot(B * e2);
-  const double mean = 0.5 * B2.trace(), rad = std::hypot(0.5 * (B2(0, 0) - B2(1, 1)), B2(0, 1));
-  const double phi = 0.5 * std::atan2(B2(0, 1), 0.5 * (B2(0, 0) - B2(1, 1)));
-  Principal_frame f;
-  f.kmax = mean + rad;
-  f.kmin = mean - rad;
-  f.dmax = std::cos(phi) * e1 + std::sin(phi) * e2;
-  f.normal = n;
-  f.dmin = f.dmax.cross(n);
-  return f;
+  return implicit_frame(gradient, Eigen::Matrix3d(2 * axes.cwiseInverse().cwiseAbs2().asDiagonal()));
 }
 
 /// A closed triaxial ellipsoid x^2/a^2 + y^2/b^2 + z^2/c^2 = 1 (a > b > c, or a sphere when
@@ -927,46 +1035,18 @@ inline Reference_mesh make_closed_ellipsoid_mesh(double a, double b, double c, i
       area += area_ratio(Vec3(normal(rng), normal(rng), normal(rng)).normalized());
     area *= 4 * pi * a * b * c / samples;
   }
-  Reference_mesh mesh;
-  double h = std::sqrt(area / (0.70 * target_vertices));
-  std::vector<Vec3> sphere;
-  for(int attempt = 0; attempt < 3; ++attempt)
-  {
-    std::mt19937_64 rng(seed);
-    std::normal_distribution<double> normal;
-    std::uniform_real_distribution<double> uni(0, 1);
-    std::map<std::array<long long, 3>, std::vector<int>> grid;
-    auto key = [&](const Vec3& p) {
-      return std::array<long long, 3>{(long long)std::floor(p.x() / h), (long long)std::floor(p.y() / h),
-                                      (long long)std::floor(p.z() / h)};
+  // Points uniform on the ellipsoid: uniform on the sphere, kept with the area ratio.
+  auto make_draw = [&]() {
+    return [&, normal = std::normal_distribution<double>(),
+            uni = std::uniform_real_distribution<double>(0, 1)](std::mt19937_64& rng, Vec3& p, Vec3& u) mutable {
+      u = Vec3(normal(rng), normal(rng), normal(rng)).normalized();
+      if(uni(rng) * max_ratio > area_ratio(u)) return false;
+      p = stretch(u);
+      return true;
     };
-    sphere.clear();
-    std::vector<Vec3> points;
-    for(std::size_t k = 0, candidates = std::size_t(40) * target_vertices; k < candidates; ++k)
-    {
-      const Vec3 u = Vec3(normal(rng), normal(rng), normal(rng)).normalized();
-      if(uni(rng) * max_ratio > area_ratio(u)) continue;
-      const Vec3 p = stretch(u);
-      const auto cell = key(p);
-      bool free = true;
-      for(long long i = -1; i <= 1 && free; ++i)
-        for(long long j = -1; j <= 1 && free; ++j)
-          for(long long l = -1; l <= 1 && free; ++l)
-          {
-            const auto it = grid.find({cell[0] + i, cell[1] + j, cell[2] + l});
-            if(it == grid.end()) continue;
-            for(int q : it->second)
-              if((points[std::size_t(q)] - p).norm() < h) free = false;
-          }
-      if(!free) continue;
-      grid[cell].push_back(int(points.size()));
-      points.push_back(p);
-      sphere.push_back(u);
-    }
-    const double ratio = double(sphere.size()) / target_vertices;
-    if(std::abs(ratio - 1) < 0.04) break;
-    h *= std::sqrt(ratio);
-  }
+  };
+  const std::vector<Vec3> sphere = internal::poisson_disk_sample<Vec3>(area, target_vertices, seed, make_draw);
+  Reference_mesh mesh;
 
   std::vector<K::Point_3> hull_points;
   for(const Vec3& u : sphere) hull_points.emplace_back(u.x(), u.y(), u.z());
@@ -1004,6 +1084,392 @@ inline Reference_mesh make_closed_ellipsoid_mesh(double a, double b, double c, i
                      sz * c * std::sqrt((b * b - c * c) / (a * a - c * c)));
         mesh.umbilics.push_back({Vec2::Zero(), p, 1});
       }
+  return mesh;
+}
+
+// ---------------------------------------------------------------------------------------
+// Closed surfaces of positive genus: the torus of revolution, and a genus-2 implicit surface.
+// ---------------------------------------------------------------------------------------
+
+namespace internal {
+
+/// The Euler characteristic V - E + F of a closed, consistently oriented triangulated surface
+/// on the vertices 0 .. n - 1. Throws unless it is one: no degenerate or repeated triangle,
+/// every directed edge in one triangle and its reverse in another, every vertex star a disk.
+inline int closed_surface_euler_characteristic(const std::vector<std::array<int, 3>>& triangles, std::size_t n)
+{
+  std::map<std::pair<int, int>, int> apex; // directed edge -> third vertex of its triangle
+  std::set<std::array<int, 3>> seen;
+  std::vector<int> degree(n, 0);
+  for(const auto& t : triangles)
+  {
+    std::array<int, 3> sorted = t;
+    std::sort(sorted.begin(), sorted.end());
+    if(sorted[0] < 0 || sorted[2] >= int(n) || sorted[0] == sorted[1] || sorted[1] == sorted[2] ||
+       !seen.insert(sorted).second)
+      throw std::runtime_error("degenerate or repeated triangle");
+    for(int k = 0; k < 3; ++k)
+    {
+      if(!apex.emplace(std::make_pair(t[k], t[(k + 1) % 3]), t[(k + 2) % 3]).second)
+        throw std::runtime_error("an edge has two triangles on the same side");
+      ++degree[std::size_t(t[k])];
+    }
+  }
+  std::vector<int> neighbour(n, -1);
+  for(const auto& e : apex)
+  {
+    if(!apex.count({e.first.second, e.first.first})) throw std::runtime_error("a boundary edge");
+    neighbour[std::size_t(e.first.first)] = e.first.second;
+  }
+  // Around v, the triangle (v, a, b) leads to the one of the directed edge (v, b): a single
+  // cycle through all the triangles of v when its star is a disk.
+  for(std::size_t v = 0; v < n; ++v)
+  {
+    if(neighbour[v] < 0) throw std::runtime_error("an isolated vertex");
+    int a = neighbour[v], steps = 0;
+    do
+    {
+      a = apex.at({int(v), a});
+      ++steps;
+    } while(a != neighbour[v] && steps <= degree[v]);
+    if(steps != degree[v]) throw std::runtime_error("a vertex star is not a disk");
+  }
+  return int(n) - int(apex.size() / 2) + int(triangles.size());
+}
+
+/// The Delaunay triangulation of points of the periodic rectangle [0, period.x) x [0, period.y)
+/// (a flat torus): of the plane Delaunay triangulation of the points and their eight
+/// translates, every triangle whose vertex of smallest index lies in the original copy, so
+/// that each triangle of the torus is taken once. Counterclockwise triangles of point indices.
+inline std::vector<std::array<int, 3>> periodic_delaunay_triangles(const std::vector<Vec2>& points, const Vec2& period)
+{
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using Info = std::pair<int, bool>; // point index, in the original copy
+  using Vb = CGAL::Triangulation_vertex_base_with_info_2<Info, K>;
+  using Tds = CGAL::Triangulation_data_structure_2<Vb, CGAL::Triangulation_face_base_2<K>>;
+  using DT = CGAL::Delaunay_triangulation_2<K, Tds>;
+  std::vector<std::pair<K::Point_2, Info>> copies;
+  for(int i = -1; i <= 1; ++i)
+    for(int j = -1; j <= 1; ++j)
+      for(std::size_t k = 0; k < points.size(); ++k)
+        copies.emplace_back(K::Point_2(points[k].x() + i * period.x(), points[k].y() + j * period.y()),
+                            Info(int(k), i == 0 && j == 0));
+  DT dt;
+  dt.insert(copies.begin(), copies.end());
+  std::vector<std::array<int, 3>> triangles;
+  for(auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f)
+  {
+    int lowest = 0;
+    for(int k = 1; k < 3; ++k)
+      if(f->vertex(k)->info().first < f->vertex(lowest)->info().first) lowest = k;
+    if(f->vertex(lowest)->info().second)
+      triangles.push_back({f->vertex(0)->info().first, f->vertex(1)->info().first, f->vertex(2)->info().first});
+  }
+  return triangles;
+}
+
+} // namespace internal
+
+/// The closed torus of revolution of radii R > r about the z axis, irregularly triangulated
+/// with about `target_vertices` vertices: Poisson-disk points at roughly uniform surface
+/// spacing in the isothermic coordinates (sigma, theta) of `torus_chart()`, over the periods
+/// [0, 2 pi r / sqrt(R^2 - r^2)) x [0, 2 pi), connected by the periodic Delaunay triangulation
+/// of that rectangle, which the conformal chart keeps close to Delaunay on the surface. The
+/// triangles face outwards, so they are clockwise in (sigma, theta) (Xs x Xt points into the
+/// tube); the parameters lie in the periods' rectangle (a triangle across its sides has them a
+/// period apart). The exact frames have dmax along the parallels and dmin along the meridians
+/// (the meridian curvature -1/r is the smaller); no umbilic.
+inline Reference_mesh make_closed_torus_mesh(double R, double r, int target_vertices, unsigned seed = 1)
+{
+  if(!(R > r && r > 0)) throw std::invalid_argument("the closed torus needs radii R > r > 0");
+  Surface S;
+  S.name = "closed-torus";
+  S.isothermic = true;
+  S.chart = [R, r](const Jet& s, const Jet& t) { return torus_chart(s, t, R, r); };
+  const Vec2 period(2 * pi * r / std::sqrt(R * R - r * r), 2 * pi);
+
+  // Uniform on the surface: uniform in the chart, kept with the area scale, which is the
+  // largest on the outer equator sigma = 0.
+  const double max_scale = internal::area_scale(S, Vec2(0, 0));
+  auto make_draw = [&]() {
+    return [&, uni = std::uniform_real_distribution<double>(0, 1)](std::mt19937_64& rng, Vec3& p, Vec2& st) mutable {
+      const double s = period.x() * uni(rng), t = period.y() * uni(rng);
+      const Chart_point c = S.evaluate(s, t);
+      if(uni(rng) * max_scale > c.Xs.cross(c.Xt).norm()) return false;
+      st = Vec2(s, t);
+      p = c.X;
+      return true;
+    };
+  };
+  Reference_mesh mesh;
+  mesh.name = S.name;
+  mesh.isothermic = true;
+  mesh.parameters = internal::poisson_disk_sample<Vec2>(4 * pi * pi * R * r, target_vertices, seed, make_draw);
+
+  for(const auto& t : internal::periodic_delaunay_triangles(mesh.parameters, period))
+    mesh.triangles.push_back({t[0], t[2], t[1]});
+  if(internal::closed_surface_euler_characteristic(mesh.triangles, mesh.parameters.size()) != 0)
+    throw std::runtime_error("closed-torus: the triangulation is not a torus");
+
+  for(const Vec2& p : mesh.parameters)
+  {
+    const Chart_point c = S.evaluate(p.x(), p.y());
+    mesh.points.push_back(c.X);
+    mesh.frames.push_back(opposite_side(principal_frame(c), c));
+    mesh.umbilic.push_back(0);
+  }
+  return mesh;
+}
+
+/// A closed surface of genus 2, F(x, y, z) = (x^2 (x^2 - 1) + y^2 + d)^2 + z^2 - c = 0 with
+/// F < 0 inside: the points within sqrt(c - z^2) of the level d of the figure-eight function
+/// x^2 (x^2 - 1) + y^2 (critical values 0 at its node and -1/4 at its two minima), which
+/// makes a disk with two holes for |d| < sqrt c < 1/4 - d, doubled over the plane z = 0. With
+/// d = 0 it is the classical (x (x-1)^2 (x-2) + y^2)^2 + z^2 = c moved by x -> x + 1, whose
+/// node gives two planar points (umbilics of index -1); d < 0 breaks each of them into two
+/// stars (index -1/2) on the plane x = 0, its only umbilics for c = 0.025 (from c = 0.033 on,
+/// a lemon and a star are born on each quarter of the outer rim). About 2.2 x 1.4 x 0.3.
+struct Genus_two_surface
+{
+  double c = 0.025, d = -0.05;
+  /// A ball about the origin that contains the surface.
+  double radius = 1.5;
+
+  double level(const Vec3& p) const { return p.x() * p.x() * (p.x() * p.x() - 1) + p.y() * p.y() + d; }
+  double value(const Vec3& p) const { return level(p) * level(p) + p.z() * p.z() - c; }
+  Vec3 gradient(const Vec3& p) const
+  {
+    const double G = level(p);
+    return Vec3(2 * G * (4 * p.x() * p.x() * p.x() - 2 * p.x()), 4 * G * p.y(), 2 * p.z());
+  }
+  Eigen::Matrix3d hessian(const Vec3& p) const
+  {
+    const double G = level(p);
+    const Vec3 dG(4 * p.x() * p.x() * p.x() - 2 * p.x(), 2 * p.y(), 0);
+    Eigen::Matrix3d H = 2 * dG * dG.transpose();
+    H(0, 0) += 2 * G * (12 * p.x() * p.x() - 2);
+    H(1, 1) += 4 * G;
+    H(2, 2) += 2;
+    return H;
+  }
+};
+
+/// The point of the implicit surface F = 0 that Newton's steps along the gradient reach from p.
+template <class Implicit>
+Vec3 project_onto(const Implicit& F, Vec3 p)
+{
+  for(int it = 0; it < 60; ++it)
+  {
+    const Vec3 g = F.gradient(p);
+    const Vec3 step = -F.value(p) / g.squaredNorm() * g;
+    p += step;
+    if(!(step.norm() > 1e-15 * (1 + p.norm()))) break;
+  }
+  return p;
+}
+
+namespace internal {
+
+struct Triangle_soup
+{
+  std::vector<Vec3> points;
+  std::vector<std::array<int, 3>> triangles;
+};
+
+/// `count` points of the implicit surface, Newton's projections of random points of the
+/// ball of radius `radius` about the origin.
+template <class Implicit>
+std::vector<Vec3> random_surface_points(const Implicit& F, double radius, int count, unsigned seed)
+{
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> uni(-radius, radius);
+  std::vector<Vec3> points;
+  for(int tries = 0; int(points.size()) < count && tries < 1000 * count; ++tries)
+  {
+    const double x = uni(rng), y = uni(rng), z = uni(rng);
+    const Vec3 p = project_onto(F, Vec3(x, y, z));
+    if(p.allFinite() && p.norm() < radius && std::abs(F.value(p)) < 1e-12) points.push_back(p);
+  }
+  return points;
+}
+
+/// CGAL's Delaunay refinement surface mesh of the implicit surface inside the ball of radius
+/// `radius` about the origin, started from the `initial` points on it: a closed manifold
+/// whose facets have angles of at least 30 degrees, Delaunay balls of radius at most `size`
+/// and centres within size / 4 of the facets. Oriented consistently.
+template <class Implicit>
+Triangle_soup delaunay_surface_mesh(const Implicit& F, double radius, double size, const std::vector<Vec3>& initial)
+{
+  using Tr = CGAL::Surface_mesh_default_triangulation_3;
+  using GT = Tr::Geom_traits;
+  using Point = GT::Point_3;
+  using Function = std::function<GT::FT(Point)>;
+  Tr tr;
+  for(const Vec3& p : initial) tr.insert(Point(p.x(), p.y(), p.z()));
+  CGAL::Complex_2_in_triangulation_3<Tr> c2t3(tr);
+  const Function f = [&F](Point p) { return F.value(Vec3(p.x(), p.y(), p.z())); };
+  const CGAL::Implicit_surface_3<GT, Function> surface(f, GT::Sphere_3(CGAL::ORIGIN, radius * radius), 1e-7);
+  const CGAL::Surface_mesh_default_criteria_3<Tr> criteria(30, size, 0.25 * size);
+  CGAL::make_surface_mesh(c2t3, surface, criteria, CGAL::Manifold_tag(), 0);
+
+  CGAL::Surface_mesh<Point> sm;
+  CGAL::facets_in_complex_2_to_triangle_mesh(c2t3, sm);
+  Triangle_soup soup;
+  for(auto v : sm.vertices()) soup.points.emplace_back(sm.point(v).x(), sm.point(v).y(), sm.point(v).z());
+  for(auto fc : sm.faces())
+  {
+    std::array<int, 3> t;
+    int k = 0;
+    for(auto v : CGAL::vertices_around_face(sm.halfedge(fc), sm)) t[std::size_t(k++)] = int(v.idx());
+    soup.triangles.push_back(t);
+  }
+  return soup;
+}
+
+/// `delaunay_surface_mesh` with about `target` vertices: the size bound is corrected from the
+/// vertex count until it is within 3% of the target. The initial points come from `seed`, but
+/// the mesher orders its queue by cell addresses: the mesh repeats from run to run of a
+/// program, and may differ slightly between programs.
+template <class Implicit>
+Triangle_soup implicit_surface_mesh(const Implicit& F, double radius, int target, unsigned seed)
+{
+  const std::vector<Vec3> initial = random_surface_points(F, radius, 30, seed);
+  double size = 1.3 * radius / std::sqrt(double(target)); // a first guess, close for the genus-2 surface
+  Triangle_soup soup;
+  for(int attempt = 0; attempt < 6; ++attempt)
+  {
+    soup = delaunay_surface_mesh(F, radius, size, initial);
+    const double ratio = double(soup.points.size()) / target;
+    if(std::abs(ratio - 1) < 0.03) break;
+    size *= std::sqrt(ratio);
+  }
+  return soup;
+}
+
+/// Reverses all the triangles when most of them face against the gradient of F.
+template <class Implicit>
+void orient_along_gradient(const Implicit& F, const std::vector<Vec3>& points, std::vector<std::array<int, 3>>& triangles)
+{
+  long balance = 0;
+  for(const auto& t : triangles)
+  {
+    const Vec3 &a = points[std::size_t(t[0])], &b = points[std::size_t(t[1])], &c = points[std::size_t(t[2])];
+    balance += (b - a).cross(c - a).dot(F.gradient((a + b + c) / 3)) > 0 ? 1 : -1;
+  }
+  if(balance < 0)
+    for(auto& t : triangles) std::swap(t[1], t[2]);
+}
+
+/// The traceless part of the shape operator of the implicit surface at its point p, as a + ib
+/// in the tangent frame (e1, n x e1), e1 the normalized tangent part of `reference`: it
+/// vanishes exactly at umbilics.
+template <class Implicit>
+Vec2 implicit_traceless_shape(const Implicit& F, const Vec3& p, const Vec3& reference)
+{
+  const Vec3 g = F.gradient(p), n = g.normalized();
+  const Eigen::Matrix3d B = implicit_shape_operator(g, F.hessian(p));
+  const Vec3 e1 = (reference - reference.dot(n) * n).normalized(), e2 = n.cross(e1);
+  return Vec2(0.5 * (e1.dot(B * e1) - e2.dot(B * e2)), e1.dot(B * e2));
+}
+
+/// A chart of the implicit surface about its point p: (s, t) -> the projection of p + s e1 + t e2.
+template <class Implicit>
+Vec3 implicit_chart(const Implicit& F, const Vec3& p, const Vec3& e1, const Vec3& e2, double s, double t)
+{
+  return project_onto(F, p + s * e1 + t * e2);
+}
+
+/// Newton's method for a zero of the traceless shape operator from the point p of the
+/// surface, in the chart about the current point at every step (a central-difference Jacobian,
+/// steps of at most `max_step`). True, with the umbilic in p, when the steps vanish.
+template <class Implicit>
+bool newton_to_umbilic(const Implicit& F, Vec3& p, double max_step)
+{
+  Vec3 e1 = F.gradient(p).normalized().unitOrthogonal();
+  const double fd = 1e-4 * max_step;
+  for(int it = 0; it < 100; ++it)
+  {
+    const Vec3 n = F.gradient(p).normalized();
+    e1 = (e1 - e1.dot(n) * n).normalized(); // carried along, so that the frame varies smoothly
+    const Vec3 e2 = n.cross(e1);
+    auto w = [&](double s, double t) { return implicit_traceless_shape(F, implicit_chart(F, p, e1, e2, s, t), e1); };
+    Eigen::Matrix2d J;
+    J.col(0) = (w(fd, 0) - w(-fd, 0)) / (2 * fd);
+    J.col(1) = (w(0, fd) - w(0, -fd)) / (2 * fd);
+    Vec2 step = -J.fullPivLu().solve(w(0, 0));
+    if(!step.allFinite()) return false;
+    if(step.norm() > max_step) step *= max_step / step.norm();
+    p = implicit_chart(F, p, e1, e2, step.x(), step.y());
+    if(step.norm() < 1e-13 * (1 + p.norm())) return true;
+  }
+  return false;
+}
+
+/// Twice the index of the curvature line field at the umbilic p of the implicit surface: the
+/// winding number of the traceless shape operator around a small circle about p, turning
+/// counterclockwise about the normal.
+template <class Implicit>
+int implicit_twice_index(const Implicit& F, const Vec3& p, double radius)
+{
+  const Vec3 n = F.gradient(p).normalized(), e1 = n.unitOrthogonal(), e2 = n.cross(e1);
+  return winding_number([&](double a) {
+    return implicit_traceless_shape(F, implicit_chart(F, p, e1, e2, radius * std::cos(a), radius * std::sin(a)), e1);
+  });
+}
+
+} // namespace internal
+
+/// The umbilics of an implicit surface that `newton_to_umbilic` reaches from the seed points
+/// (steps of at most `step`), each once, sorted by position, with twice their index.
+template <class Implicit>
+std::vector<Umbilic> find_implicit_umbilics(const Implicit& F, const std::vector<Vec3>& seeds, double step)
+{
+  std::vector<Umbilic> found;
+  for(Vec3 p : seeds)
+  {
+    if(!internal::newton_to_umbilic(F, p, step)) continue;
+    const Principal_frame f = implicit_frame(F.gradient(p), F.hessian(p));
+    if(f.kmax - f.kmin > 1e-8 * (std::abs(f.kmax) + std::abs(f.kmin) + 1 / step)) continue;
+    if(std::any_of(found.begin(), found.end(), [&](const Umbilic& u) { return (u.position - p).norm() < 1e-6; }))
+      continue;
+    found.push_back({Vec2::Zero(), p, internal::implicit_twice_index(F, p, 0.05 * step)});
+  }
+  std::sort(found.begin(), found.end(), [](const Umbilic& a, const Umbilic& b) {
+    return std::lexicographical_compare(a.position.data(), a.position.data() + 3, b.position.data(),
+                                        b.position.data() + 3);
+  });
+  return found;
+}
+
+/// The closed genus-2 surface of `Genus_two_surface`, irregularly triangulated with about
+/// `target_vertices` vertices by CGAL's surface mesher, every vertex then projected onto the
+/// surface to round-off, the triangles facing outwards (along the gradient). The exact frames
+/// from the derivatives of F, and its four stars (index -1/2), found by Newton's method from
+/// every vertex; they are given only when their indices add up to the Euler characteristic
+/// -2 (Poincare-Hopf), so that none was missed. Below about 400 vertices, the mesher needs
+/// more than the target to resolve the surface.
+inline Reference_mesh make_genus_two_mesh(int target_vertices, unsigned seed = 1)
+{
+  const Genus_two_surface F;
+  internal::Triangle_soup soup = internal::implicit_surface_mesh(F, F.radius, target_vertices, seed);
+  Reference_mesh mesh;
+  mesh.name = "genus-two";
+  for(const Vec3& p : soup.points) mesh.points.push_back(project_onto(F, p));
+  mesh.triangles = std::move(soup.triangles);
+  internal::orient_along_gradient(F, mesh.points, mesh.triangles);
+  if(internal::closed_surface_euler_characteristic(mesh.triangles, mesh.points.size()) != -2)
+    throw std::runtime_error("genus-two: the mesh is not of genus 2");
+
+  for(const Vec3& p : mesh.points)
+  {
+    const Principal_frame f = implicit_frame(F.gradient(p), F.hessian(p));
+    mesh.umbilic.push_back(f.kmax - f.kmin <= 1e-6 * (std::abs(f.kmax) + std::abs(f.kmin)) ? 1 : 0);
+    mesh.frames.push_back(f);
+  }
+  const std::vector<Umbilic> umbilics = find_implicit_umbilics(F, mesh.points, mesh.mean_edge_length());
+  int twice_total = 0;
+  for(const Umbilic& u : umbilics) twice_total += u.twice_index;
+  if(twice_total == 2 * -2) mesh.umbilics = umbilics;
   return mesh;
 }
 

@@ -116,6 +116,15 @@ struct Intrinsic_triangulation
   /// Returns the number of flips; throws when they do not end within a generous bound.
   std::size_t make_delaunay(const std::vector<double>& u)
   {
+    return make_delaunay(u, [](int) {}, false);
+  }
+
+  /// The same, calling `on_flip(e)` after every flip of an edge e. With `keep_metric`, the
+  /// new edge gets its length in the flat quad of the two triangles (the law of cosines in
+  /// the metric scaled by u), so that the metric, every angle sum included, stays the same.
+  template <class OnFlip>
+  std::size_t make_delaunay(const std::vector<double>& u, const OnFlip& on_flip, bool keep_metric)
+  {
     const double pi = internal::pi;
     std::vector<char> queued(number_of_edges(), 1);
     std::deque<int> queue;
@@ -133,7 +142,9 @@ struct Intrinsic_triangulation
       if(!(angle_opposite(h, u) + angle_opposite(t, u) > pi * (1 + 1e-12))) continue;
       if(++count > limit)
         throw std::runtime_error("the intrinsic Delaunay flips do not end (" + std::to_string(count) + " flips)");
-      flip(e);
+      if(keep_metric) flip(e, quad_diagonal_log_length(e, u));
+      else flip(e);
+      on_flip(e);
       for(int g : {h, t})
       {
         const int f = face_of(g);
@@ -158,13 +169,41 @@ struct Intrinsic_triangulation
   {
     const int h = edge_halfedges[e][0], t = edge_halfedges[e][1];
     const int f = face_of(h), g = face_of(t), k = position_of(h), m = position_of(t);
-    const int a = corner_vertex[f][(k + 2) % 3], b = corner_vertex[f][k], c = corner_vertex[f][(k + 1) % 3];
-    const int d = corner_vertex[g][(m + 1) % 3];
     const int e_bc = halfedge_edge[f][(k + 1) % 3], e_ca = halfedge_edge[f][(k + 2) % 3];
     const int e_ad = halfedge_edge[g][(m + 1) % 3], e_db = halfedge_edge[g][(m + 2) % 3];
     const double p = log_length[e_ad] + log_length[e_bc], q = log_length[e_ca] + log_length[e_db];
     const double top = std::max(p, q);
-    const double new_log_length = top + std::log(std::exp(p - top) + std::exp(q - top)) - log_length[e];
+    flip(e, top + std::log(std::exp(p - top) + std::exp(q - top)) - log_length[e]);
+  }
+
+  /// The log length (unscaled) of the other diagonal c-d of the quad of edge e = a-b in the
+  /// metric scaled by u: |cd|^2 = |ac|^2 + |ad|^2 - 2 |ac| |ad| cos(angle at a), the quad
+  /// unfolded flat.
+  double quad_diagonal_log_length(int e, const std::vector<double>& u) const
+  {
+    const int h = edge_halfedges[e][0], t = edge_halfedges[e][1];
+    const int f = face_of(h), g = face_of(t), k = position_of(h), m = position_of(t);
+    const int a = corner_vertex[f][(k + 2) % 3], c = corner_vertex[f][(k + 1) % 3], d = corner_vertex[g][(m + 1) % 3];
+    std::array<double, 3> x, angle_f, angle_g, cot;
+    face_angles(std::size_t(f), u, x, angle_f, cot);
+    // In f = (a, b, c) = corners (k + 2, k, k + 1): side ca is opposite b, corner k.
+    const double ac = std::exp(x[k]), at_a_in_f = angle_f[(k + 2) % 3];
+    face_angles(std::size_t(g), u, x, angle_g, cot);
+    // In g = (b, a, d): a is corner m, d is corner m + 1; side ad is opposite corner m + 2.
+    const double ad = std::exp(x[(m + 2) % 3]), at_a_in_g = angle_g[m];
+    const double cd2 = ac * ac + ad * ad - 2 * ac * ad * std::cos(at_a_in_f + at_a_in_g);
+    return 0.5 * std::log(cd2) - 0.5 * (u[std::size_t(c)] + u[std::size_t(d)]);
+  }
+
+  /// Flips edge e to the new edge c-d of log length `new_log_length` (unscaled).
+  void flip(int e, double new_log_length)
+  {
+    const int h = edge_halfedges[e][0], t = edge_halfedges[e][1];
+    const int f = face_of(h), g = face_of(t), k = position_of(h), m = position_of(t);
+    const int a = corner_vertex[f][(k + 2) % 3], b = corner_vertex[f][k], c = corner_vertex[f][(k + 1) % 3];
+    const int d = corner_vertex[g][(m + 1) % 3];
+    const int e_bc = halfedge_edge[f][(k + 1) % 3], e_ca = halfedge_edge[f][(k + 2) % 3];
+    const int e_ad = halfedge_edge[g][(m + 1) % 3], e_db = halfedge_edge[g][(m + 2) % 3];
     for(int j = 0; j < 3; ++j)
     {
       detach(3 * f + j);
@@ -261,6 +300,47 @@ inline void evaluate_intrinsic_energy(const Intrinsic_triangulation& tri, const 
   out.energy_magnitude = magnitude;
 }
 
+/// Factorizes with `traits` the Hessian of the conformal energy in u: the cotangent
+/// Laplacian of the weights `edge_weight` on the edges `edge_vertices` of n vertices, without
+/// the row and column of the gauge vertex n - 1. When the factorization fails (weights
+/// that make it indefinite, near a degenerate triangle) it is retried with a growing shift
+/// of the diagonal. Counts the factorizations in `factorizations`; returns false when none
+/// succeeds.
+template <class SolverTraits>
+bool factor_conformal_hessian(SolverTraits& traits, const std::vector<std::array<int, 2>>& edge_vertices,
+                              const std::vector<double>& edge_weight, std::size_t n, std::size_t& factorizations)
+{
+  const int gauge = int(n) - 1;
+  auto unknown = [gauge](int v) { return v < gauge ? v : v - 1; };
+  double shift = 0;
+  for(int attempt = 0; attempt < 4; ++attempt)
+  {
+    typename SolverTraits::Matrix H(static_cast<int>(n - 1));
+    std::vector<double> diagonal(n, shift);
+    for(std::size_t e = 0; e < edge_vertices.size(); ++e)
+    {
+      const int a = edge_vertices[e][0], b = edge_vertices[e][1];
+      const double w = edge_weight[e];
+      if(a == b || w == 0) continue;
+      diagonal[std::size_t(a)] += w;
+      diagonal[std::size_t(b)] += w;
+      if(a == gauge || b == gauge) continue;
+      H.add_coef(std::size_t(unknown(a)), std::size_t(unknown(b)), -w);
+      H.add_coef(std::size_t(unknown(b)), std::size_t(unknown(a)), -w);
+    }
+    for(std::size_t i = 0; i < n; ++i)
+      if(int(i) != gauge) H.add_coef(std::size_t(unknown(int(i))), std::size_t(unknown(int(i))), diagonal[i]);
+    typename SolverTraits::NT D = 1;
+    ++factorizations;
+    if(traits.factor(H, D)) return true;
+    double mean_diagonal = 0;
+    for(double w : edge_weight) mean_diagonal += 2 * std::abs(w);
+    mean_diagonal = std::max(mean_diagonal / double(n), 1e-300);
+    shift = shift == 0 ? 1e-10 * mean_diagonal : shift * 1e3;
+  }
+  return false;
+}
+
 /// What `solve_conformal_with_intrinsic_flips()` did.
 struct Intrinsic_solve_result
 {
@@ -309,37 +389,9 @@ Intrinsic_solve_result solve_conformal_with_intrinsic_flips(SolverTraits& traits
     typename SolverTraits::Vector rhs(static_cast<int>(n - 1)), step(static_cast<int>(n - 1));
     for(std::size_t i = 0; i < n; ++i)
       if(int(i) != gauge) rhs[unknown(int(i))] = -current.gradient[i];
-    bool solved = false;
-    double shift = 0;
-    for(int attempt = 0; attempt < 4 && !solved; ++attempt)
-    {
-      typename SolverTraits::Matrix H(static_cast<int>(n - 1));
-      std::vector<double> diagonal(n, shift);
-      for(std::size_t e = 0; e < tri.number_of_edges(); ++e)
-      {
-        const int a = tri.edge_vertices[e][0], b = tri.edge_vertices[e][1];
-        const double w = current.edge_weight[e];
-        if(a == b || w == 0) continue;
-        diagonal[a] += w;
-        diagonal[b] += w;
-        if(a == gauge || b == gauge) continue;
-        H.add_coef(std::size_t(unknown(a)), std::size_t(unknown(b)), -w);
-        H.add_coef(std::size_t(unknown(b)), std::size_t(unknown(a)), -w);
-      }
-      for(std::size_t i = 0; i < n; ++i)
-        if(int(i) != gauge) H.add_coef(std::size_t(unknown(int(i))), std::size_t(unknown(int(i))), diagonal[i]);
-      typename SolverTraits::NT D = 1;
-      ++result.factorizations;
-      solved = traits.factor(H, D) && traits.linear_solver(rhs, step);
-      for(std::size_t j = 0; solved && j + 1 < n; ++j) solved = std::isfinite(double(step[int(j)]));
-      if(!solved)
-      {
-        double mean_diagonal = 0;
-        for(double w : current.edge_weight) mean_diagonal += 2 * std::abs(w);
-        mean_diagonal = std::max(mean_diagonal / double(n), 1e-300);
-        shift = shift == 0 ? 1e-10 * mean_diagonal : shift * 1e3;
-      }
-    }
+    bool solved = factor_conformal_hessian(traits, tri.edge_vertices, current.edge_weight, n, result.factorizations) &&
+                  traits.linear_solver(rhs, step);
+    for(std::size_t j = 0; solved && j + 1 < n; ++j) solved = std::isfinite(double(step[int(j)]));
     if(!solved) fail("could not factorize the Hessian");
     std::vector<double> direction(n, 0.0);
     for(std::size_t i = 0; i < n; ++i)

@@ -2,7 +2,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
 // The topology of a triangulated surface (connected components, boundary loops, Euler
-// characteristic, genus) and the check that it is the one the layout handles.
+// characteristic, genus) and the check that the mesh is one surface.
 
 #ifndef CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_SURFACE_TOPOLOGY_H
 #define CGAL_QUASIISOTHERMIC_LAYOUT_INTERNAL_SURFACE_TOPOLOGY_H
@@ -46,10 +46,10 @@ inline Surface_topology surface_topology(const Indexed_triangle_mesh& mesh)
   return t;
 }
 
-/// Throws std::invalid_argument unless `mesh` is a connected triangulated surface of genus 0
-/// (a sphere with any number of holes: a disk, an annulus, a closed surface); the message
-/// names what was found. Returns the topology.
-inline Surface_topology check_genus_zero_surface(const Indexed_triangle_mesh& mesh)
+/// Throws std::invalid_argument unless `mesh` is one connected triangulated surface (of any
+/// genus, with any number of boundary loops); the message names what was found. Returns
+/// the topology.
+inline Surface_topology check_connected_surface(const Indexed_triangle_mesh& mesh)
 {
   if(mesh.number_of_faces() == 0) throw std::invalid_argument("the mesh has no faces");
   const Surface_topology t = surface_topology(mesh);
@@ -57,11 +57,6 @@ inline Surface_topology check_genus_zero_surface(const Indexed_triangle_mesh& me
     throw std::invalid_argument("the mesh has " + std::to_string(t.components) +
                                 " connected components; the layout takes one at a time (Connected_component_layouts "
                                 "lays out each)");
-  if(t.genus != 0)
-    throw std::invalid_argument("the mesh has genus " + std::to_string(t.genus) + " (" + std::to_string(t.boundary_loops) +
-                                " boundary loop" + (t.boundary_loops == 1 ? "" : "s") +
-                                ", Euler characteristic " + std::to_string(t.euler_characteristic) +
-                                "); the layout takes surfaces of genus 0");
   return t;
 }
 
