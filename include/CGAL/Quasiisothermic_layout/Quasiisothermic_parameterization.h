@@ -598,6 +598,7 @@ private:
     if(solved.flips > 0) report.conformal.solver += " (intrinsic Delaunay flips)";
     h.max_deformation = solved.max_deformation;
     report.conformal.max_angle_error = solved.max_angle_error;
+    report.conformal.degenerate_triangles = 0; // the solve accepts no step that leaves one
   }
 
   // Rotates the layout by the angle that best fits the line angles of the edges: the
