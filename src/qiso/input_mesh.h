@@ -261,6 +261,15 @@ private:
         if(keyword)
         {
           if(token.find('n') != std::string::npos) header_numbers = 4;
+          // The keyword ends at its first character that is neither a letter nor a digit; a
+          // number after it within the token ("OFF)1388888888") is the first header number.
+          const std::string rest = token.substr(token.find("OFF") + 3);
+          const std::size_t number = rest.find_first_of("0123456789+-");
+          if(number != std::string::npos)
+          {
+            ++numbers;
+            check_header_count(rest.substr(number));
+          }
           continue;
         }
         ++numbers;

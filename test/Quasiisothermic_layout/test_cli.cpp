@@ -997,6 +997,9 @@ TEST_F(Cli, FuzzerFindings)
     // float-cast-overflow (UBSan) in the same parser: BINARY after OFF and a control
     // character, which ends CGAL's keyword but is no white space to split a token.
     {"off_binary_after_control.off", std::string("# comment\nOFF\x0e" "BINARY\xff\x0f 1 0\n3 0 1 2 255 0 0000000\n000 1 2\n")},
+    // float-cast-overflow (UBSan) in the same parser: a count right after the keyword and a
+    // parenthesis in one token, which the parser reads as the vertex count.
+    {"off_count_in_keyword.off", "OFF)01388888888 1 1=\n"},
   };
   for(const auto& [name, content] : findings) expect_refused(file(name, content), {});
 }
