@@ -23,7 +23,7 @@
 // sums (the loop's turning gradient minus its response through u). The unknowns (u, one
 // amplitude per loop) then meet the square system of n - 1 angle sums (the gauge vertex
 // fixed) and 2g turnings; its Jacobian is the cotangent Laplacian bordered by 2g rows and
-// columns, solved by the Schur complement with one factorization and 3g + 1 back
+// columns, solved by the Schur complement with one factorization and 4g + 1 back
 // substitutions per step. The loop targets are reached by continuation, in steps of at
 // most 0.1 rad, because the turning is far from linear in w over a larger change. After
 // every step the triangulation is flipped to the intrinsic Delaunay one of the metric,
