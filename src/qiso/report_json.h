@@ -293,16 +293,11 @@ inline Json handles_json(const QL::Handle_holonomy_report& h)
   j["genus"] = h.genus;
   j["loops"] = h.loops;
   j["cut_edges"] = h.cut_edges;
-  auto list = [](const auto& values) {
-    Json a = Json::array();
-    for(const auto& v : values) a.push_back(v);
-    return a;
-  };
-  j["loop_faces"] = list(h.loop_faces);
-  j["residual_before"] = list(h.residual_before);
-  j["residual_after"] = list(h.residual_after);
-  j["field_margin"] = list(h.field_margin);
-  j["field_winding_over_pi"] = list(h.field_winding_over_pi);
+  j["loop_faces"] = h.loop_faces;
+  j["residual_before"] = h.residual_before;
+  j["residual_after"] = h.residual_after;
+  j["field_margin"] = h.field_margin;
+  j["field_winding_over_pi"] = h.field_winding_over_pi;
   j["iterations"] = h.iterations;
   j["factorizations"] = h.factorizations;
   j["flips"] = h.flips;
